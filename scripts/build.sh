@@ -39,6 +39,7 @@ build_one() {
     opts=(-DRBC_LAMMPS=source -DRBC_LAMMPS_SOURCE="$CACHE/src/lammps-$flavour")
   fi
   echo "build.sh: [$flavour] configuring in $dir" >&2
+  mkdir -p "$(dirname "$dir")"   # a fresh machine has no cache directory yet
   local t0=$SECONDS
   if [ -f "$dir/CMakeCache.txt" ] && ! grep -q "CMAKE_HOME_DIRECTORY:INTERNAL=$ROOT\$" "$dir/CMakeCache.txt"; then
     rm -f "$dir/CMakeCache.txt"   # a cache from another clone: reconfigure, keep the objects
