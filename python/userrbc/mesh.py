@@ -1,7 +1,11 @@
 """Closed triangulated cell meshes: sphere and Evans–Fung biconcave RBC.
 
-Everything here is deterministic: the same ``nv`` (and options) gives the same vertices and faces, bit for bit, on
-the same numpy/scipy build.  No random numbers are used.
+Everything here is deterministic: the same ``nv`` (and options) gives the same vertices and faces, bit for bit, with
+the same numpy/scipy versions on any x86-64 CPU.  No random numbers are used.  The relaxation is chaotic (a change in
+the last bit of one step changes the final mesh), so the construction uses only operations whose results do not
+depend on the SIMD code numpy picks for the CPU: elementwise + − × ÷ and sqrt (exactly rounded), integer powers as
+products, transcendental functions from Python's ``math`` (glibc) instead of numpy's vectorised ones (SVML on
+AVX-512 machines), and sums with ``math.fsum`` (exactly rounded, independent of the reduction order).
 
 Construction (``sphere_mesh``, ``rbc_mesh``, ``cell_mesh``):
 
@@ -118,6 +122,21 @@ def dihedrals(faces) -> np.ndarray:
     return out
 
 
+def _dot3(a, b) -> np.ndarray:
+    """Row-wise dot product of (n, 3) arrays, evaluated in a fixed order (CPU-independent, unlike einsum)."""
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
+def _fsum(v) -> float:
+    """Exactly rounded sum (math.fsum): the same on every CPU, whatever reduction order numpy would use."""
+    return math.fsum(np.asarray(v, dtype=float).ravel().tolist())
+
+
+def _vmath(f, v) -> np.ndarray:
+    """Apply a scalar ``math`` function elementwise (glibc's results, the same on every CPU)."""
+    return np.fromiter((f(t) for t in np.asarray(v, dtype=float).ravel().tolist()), dtype=float, count=np.size(v))
+
+
 def _face_cross(vertices, faces) -> np.ndarray:
     x = np.asarray(vertices, dtype=float)
     f = _as_faces(faces)
@@ -127,13 +146,13 @@ def _face_cross(vertices, faces) -> np.ndarray:
 def face_areas(vertices, faces) -> np.ndarray:
     """Area of each face."""
     c = _face_cross(vertices, faces)
-    return 0.5 * np.sqrt(np.einsum("ij,ij->i", c, c))
+    return 0.5 * np.sqrt(_dot3(c, c))
 
 
 def face_normals(vertices, faces) -> np.ndarray:
     """Unit normal of each face, (x_j − x_i) × (x_k − x_i) normalised (outward for a correctly oriented mesh)."""
     c = _face_cross(vertices, faces)
-    return c / np.sqrt(np.einsum("ij,ij->i", c, c))[:, None]
+    return c / np.sqrt(_dot3(c, c))[:, None]
 
 
 def edge_lengths(vertices, faces_or_edges) -> np.ndarray:
@@ -142,19 +161,19 @@ def edge_lengths(vertices, faces_or_edges) -> np.ndarray:
     a = np.asarray(faces_or_edges, dtype=np.int64)
     e = edges(a) if a.shape[1] == 3 else a
     d = x[e[:, 1]] - x[e[:, 0]]
-    return np.sqrt(np.einsum("ij,ij->i", d, d))
+    return np.sqrt(_dot3(d, d))
 
 
 def area(vertices, faces) -> float:
     """Total surface area."""
-    return float(np.sum(face_areas(vertices, faces)))
+    return _fsum(face_areas(vertices, faces))
 
 
 def volume(vertices, faces) -> float:
     """Enclosed volume by the divergence theorem, V = Σ_faces x_i·(x_j × x_k)/6 (positive for outward faces)."""
     x = np.asarray(vertices, dtype=float)
     f = _as_faces(faces)
-    return float(np.sum(np.einsum("ij,ij->i", x[f[:, 0]], np.cross(x[f[:, 1]], x[f[:, 2]]))) / 6.0)
+    return _fsum(_dot3(x[f[:, 0]], np.cross(x[f[:, 1]], x[f[:, 2]]))) / 6.0
 
 
 def reduced_volume(a: float, v: float) -> float:
@@ -278,7 +297,7 @@ def fibonacci_sphere(nv: int) -> np.ndarray:
     z = 1.0 - (2.0 * i + 1.0) / nv
     r = np.sqrt(np.maximum(0.0, 1.0 - z * z))
     phi = i * (math.pi * (3.0 - math.sqrt(5.0)))
-    return np.column_stack([r * np.cos(phi), r * np.sin(phi), z])
+    return np.column_stack([r * _vmath(math.cos, phi), r * _vmath(math.sin, phi), z])
 
 
 def evans_fung_map(u: np.ndarray, d0: float = D0_EVANS_FUNG, coeffs=A_EVANS_FUNG) -> np.ndarray:
@@ -326,6 +345,10 @@ def _relax(u: np.ndarray, mapjac, target_len: float, iterations: int) -> np.ndar
     l = target_len
     rc = RELAX_CUTOFF * l
     sp = RELAX_POWER
+    if int(sp) != sp or sp < 1:
+        raise MeshError(f"RELAX_POWER must be a positive integer, got {sp}")
+    sp = int(sp)
+    qc = (l / rc) ** (sp + 1)     # a Python float power: glibc's pow, the same on every CPU
     n = len(u)
     for it in range(iterations):
         X, J = mapjac(u)
@@ -335,25 +358,29 @@ def _relax(u: np.ndarray, mapjac, target_len: float, iterations: int) -> np.ndar
         pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]     # fixed order, independent of tree internals
         i, j = pairs[:, 0], pairs[:, 1]
         d = X[i] - X[j]
-        r = np.sqrt(np.einsum("ij,ij->i", d, d))
-        # force on i = -dU/dr * d/r,  -dU/dr = (s/l)[(l/r)^(s+1) - (l/rc)^(s+1)]
-        fmag = (sp / l) * ((l / r) ** (sp + 1) - (l / rc) ** (sp + 1)) / r
+        r = np.sqrt(_dot3(d, d))
+        # force on i = -dU/dr * d/r,  -dU/dr = (s/l)[(l/r)^(s+1) - (l/rc)^(s+1)]; the power as a product
+        q = l / r
+        qp = q.copy()
+        for _ in range(sp):
+            qp = qp * q
+        fmag = (sp / l) * (qp - qc) / r
         fd = d * fmag[:, None]
         F = np.zeros((n, 3))
         for c in range(3):
             F[:, c] = np.bincount(i, weights=fd[:, c], minlength=n) - np.bincount(j, weights=fd[:, c], minlength=n)
         # pull back to sphere parameters: g_u = J^T F, then tangent projection
-        gu = np.einsum("nab,na->nb", J, F)
-        gu -= np.einsum("ij,ij->i", gu, u)[:, None] * u
+        gu = np.column_stack([J[:, 0, b] * F[:, 0] + J[:, 1, b] * F[:, 1] + J[:, 2, b] * F[:, 2] for b in range(3)])
+        gu -= _dot3(gu, u)[:, None] * u
         # mapped displacement of each point for a unit parameter step
-        dX = np.einsum("nab,nb->na", J, gu)
-        dmax = float(np.sqrt(np.max(np.einsum("ij,ij->i", dX, dX))))
+        dX = np.column_stack([J[:, a, 0] * gu[:, 0] + J[:, a, 1] * gu[:, 1] + J[:, a, 2] * gu[:, 2] for a in range(3)])
+        dmax = float(np.sqrt(np.max(_dot3(dX, dX))))
         if dmax == 0.0:
             break
         frac = it / max(1, iterations - 1)
         step = l * RELAX_STEP0 * (RELAX_STEP1 / RELAX_STEP0) ** frac
         u = u + (step / dmax) * gu
-        u /= np.sqrt(np.einsum("ij,ij->i", u, u))[:, None]
+        u /= np.sqrt(_dot3(u, u))[:, None]
     return u
 
 
@@ -366,7 +393,7 @@ def _hull_faces(u: np.ndarray) -> np.ndarray:
     if len(np.unique(f)) != len(u):
         raise MeshError(f"convex hull uses {len(np.unique(f))} of {len(u)} points (points too close together)")
     c = np.cross(u[f[:, 1]] - u[f[:, 0]], u[f[:, 2]] - u[f[:, 0]])
-    flip = np.einsum("ij,ij->i", c, u[f[:, 0]] + u[f[:, 1]] + u[f[:, 2]]) < 0
+    flip = _dot3(c, u[f[:, 0]] + u[f[:, 1]] + u[f[:, 2]]) < 0
     f[flip] = f[flip][:, [0, 2, 1]]
     return _canonical_faces(f)
 
@@ -545,7 +572,7 @@ _EF_AREA = None
 
 
 def _trapezoid(y, x) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x)))
+    return _fsum(0.5 * (y[1:] + y[:-1]) * np.diff(x))
 
 
 def _evans_fung_area() -> float:
@@ -555,9 +582,10 @@ def _evans_fung_area() -> float:
         # parametrise by the polar angle t of the unit sphere: rho = (D0/2) sin t, Z = D0 cos t g(sin² t / 4)
         t = np.linspace(0.0, math.pi, 200001)
         a0, a1, a2 = A_EVANS_FUNG
-        s = 0.25 * np.sin(t) ** 2
-        rho = 0.5 * D0_EVANS_FUNG * np.sin(t)
-        Z = D0_EVANS_FUNG * np.cos(t) * (a0 + a1 * s + a2 * s * s)
+        sin_t, cos_t = _vmath(math.sin, t), _vmath(math.cos, t)
+        s = 0.25 * sin_t * sin_t
+        rho = 0.5 * D0_EVANS_FUNG * sin_t
+        Z = D0_EVANS_FUNG * cos_t * (a0 + a1 * s + a2 * s * s)
         dr = np.gradient(rho, t)
         dz = np.gradient(Z, t)
         integrand = 2.0 * math.pi * rho * np.sqrt(dr * dr + dz * dz)
@@ -569,9 +597,10 @@ def evans_fung_continuum() -> dict:
     """Area and volume of the continuum (unscaled) Evans–Fung surface, µm² and µm³."""
     t = np.linspace(0.0, math.pi, 200001)
     a0, a1, a2 = A_EVANS_FUNG
-    s = 0.25 * np.sin(t) ** 2
-    rho = 0.5 * D0_EVANS_FUNG * np.sin(t)
-    Z = D0_EVANS_FUNG * np.cos(t) * (a0 + a1 * s + a2 * s * s)
+    sin_t, cos_t = _vmath(math.sin, t), _vmath(math.cos, t)
+    s = 0.25 * sin_t * sin_t
+    rho = 0.5 * D0_EVANS_FUNG * sin_t
+    Z = D0_EVANS_FUNG * cos_t * (a0 + a1 * s + a2 * s * s)
     dz = np.gradient(Z, t)
-    vol = -_trapezoid(math.pi * rho ** 2 * dz, t)
+    vol = -_trapezoid(math.pi * rho * rho * dz, t)
     return {"area": _evans_fung_area(), "volume": vol}

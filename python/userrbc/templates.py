@@ -124,11 +124,11 @@ class Template:
             "area": _num(a),
             "volume": _num(v),
             "reduced_volume": _num(M.reduced_volume(a, v)),
-            "edge_length_mean": _num(float(np.mean(self.l0))),
+            "edge_length_mean": _num(_mean(self.l0)),
             "edge_length_min": _num(float(np.min(self.l0))),
             "edge_length_max": _num(float(np.max(self.l0))),
-            "edge_length_rel_std": _num(float(np.std(self.l0) / np.mean(self.l0))),
-            "face_area_mean": _num(float(np.mean(self.a0))),
+            "edge_length_rel_std": _num(_rel_std(self.l0)),
+            "face_area_mean": _num(_mean(self.a0)),
             "face_area_min": _num(float(np.min(self.a0))),
             "face_area_max": _num(float(np.max(self.a0))),
             "theta0_rad": None if th is None else _num(th),
@@ -183,7 +183,7 @@ class Template:
             out += [f"bond_coeff {n + 1} ${{rbc_kBT}} ${{rbc_p}} {_g(l)} ${{rbc_x0}} ${{rbc_m}}"
                     for n, l in enumerate(self.l0)]
         else:
-            out += [f"bond_coeff 1 ${{rbc_kBT}} ${{rbc_p}} {_g(float(np.mean(self.l0)))} ${{rbc_x0}} ${{rbc_m}}"]
+            out += [f"bond_coeff 1 ${{rbc_kBT}} ${{rbc_p}} {_g(_mean(self.l0))} ${{rbc_x0}} ${{rbc_m}}"]
         return "\n".join(out) + "\n"
 
     def faces_text(self, stem: str) -> str:
@@ -192,9 +192,9 @@ class Template:
                f"{'um^2' if self.units == 'um' else '(' + _g(self.length_unit) + ' um)^2'})",
                "# columns: face_type i j k A0_i  (i j k = atom IDs in the molecule, counter-clockwise seen from "
                "outside)",
-               f"# nfaces {len(self.faces)} total_area {_g(float(np.sum(self.a0)))}",
+               f"# nfaces {len(self.faces)} total_area {_g(math.fsum(np.asarray(self.a0, dtype=float).tolist()))}",
                f"# {self.command}"]
-        amean = float(np.mean(self.a0))
+        amean = _mean(self.a0)
         out += [f"{n + 1 if sf else 1} {i + 1} {j + 1} {k + 1} {_g(a if sf else amean)}"
                 for n, ((i, j, k), a) in enumerate(zip(self.faces.tolist(), self.a0))]
         return "\n".join(out) + "\n"
@@ -203,6 +203,20 @@ class Template:
         meta = self.metadata()
         meta["files"] = {"molecule": stem + ".mol", "coeffs": stem + ".coeffs", "faces": stem + ".faces"}
         return json.dumps(meta, indent=2, sort_keys=True) + "\n"
+
+
+def _mean(v) -> float:
+    """Exactly rounded mean (math.fsum), the same on every CPU whatever numpy's reduction order."""
+    v = np.asarray(v, dtype=float).ravel()
+    return math.fsum(v.tolist()) / len(v)
+
+
+def _rel_std(v) -> float:
+    """Standard deviation over mean, with exactly rounded sums."""
+    v = np.asarray(v, dtype=float).ravel()
+    m = _mean(v)
+    d = v - m
+    return math.sqrt(math.fsum((d * d).tolist()) / len(v)) / m
 
 
 def _special_counts(edges: np.ndarray, nv: int) -> tuple:

@@ -10,8 +10,12 @@
 
    Forces: F_i = -sum_faces [ (dU/dA + dU/dA_f) dA_f/dx_i + dU/dV dV_f/dx_i ]
    with A_f the face area and V_f = (1/6) y1 . (y2 x y3) in the cell frame
-   (rbc_cells.h); the faces are visited once over all ranks and the forces
-   on ghost atoms are reverse-communicated.  Virial: sum over the faces of
+   (rbc_cells.h).  One pass over the faces (visited once over all ranks)
+   gives the per-cell sums and, per atom, the local-area force and the two
+   global gradients; the per-cell coefficients dU/dA, dU/dV are applied
+   after one MPI_Allreduce.  Newton on: the forces of ghost atoms go into
+   atom->f before LAMMPS's reverse communication (pre_reverse); newton
+   off: the fix reverse-communicates them.  Virial: sum over the faces of
    y_i (x) f_i in the cell frame, which is the exact W = sum r f of the
    cell since the forces of a closed cell sum to zero.
 ------------------------------------------------------------------------- */
@@ -48,7 +52,7 @@ FixRBCAreaVolume::FixRBCAreaVolume(LAMMPS *_lmp, int narg, char **arg) :
     Fix(_lmp, narg, arg), ka(0.0), kd(0.0), kv(0.0), area_mode(TARGET_INITIAL), volume_mode(TARGET_INITIAL),
     faces_mode(FACES_INITIAL), area_value(0.0), volume_value(0.0), face_offset(0), cells(nullptr),
     face0_cstride(0), face0_tstride(0),
-    energy_reduced(0), fcell(nullptr), nmax(0)
+    energy_reduced(0), forces_before_reverse(1), grad(nullptr), nmax(0)
 {
   if (narg < 5) error->all(FLERR, "Illegal fix rbc/areavolume command: too few arguments ({})", usage);
 
@@ -133,7 +137,7 @@ FixRBCAreaVolume::FixRBCAreaVolume(LAMMPS *_lmp, int narg, char **arg) :
 FixRBCAreaVolume::~FixRBCAreaVolume()
 {
   delete cells;
-  memory->destroy(fcell);
+  memory->destroy(grad);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -141,6 +145,8 @@ FixRBCAreaVolume::~FixRBCAreaVolume()
 int FixRBCAreaVolume::setmask()
 {
   int mask = 0;
+  mask |= PRE_REVERSE;
+  mask |= MIN_PRE_REVERSE;
   mask |= POST_FORCE;
   mask |= MIN_POST_FORCE;
   return mask;
@@ -228,6 +234,9 @@ void FixRBCAreaVolume::init()
     error->all(FLERR, "Fix rbc/areavolume does not support run_style respa");
   cells->init();
   size_array_rows = cells->ncells();
+  // newton on: LAMMPS reverse-communicates atom->f, so the forces go there before it does (pre_reverse),
+  // also on ghost atoms; newton off: this fix reverse-communicates its own forces (post_force)
+  forces_before_reverse = force->newton ? 1 : 0;
 }
 
 /* ----------------------------------------------------------------------
@@ -330,12 +339,20 @@ void FixRBCAreaVolume::check_face_targets()
 
 /* ---------------------------------------------------------------------- */
 
-void FixRBCAreaVolume::setup(int vflag)
+void FixRBCAreaVolume::setup_checks()
 {
   cells->check_surfaces();
   capture_targets();
   check_face_targets();
-  post_force(vflag);
+}
+
+// newton on: setup_pre_reverse() did the checks and the forces; newton off: both here
+void FixRBCAreaVolume::setup(int vflag)
+{
+  if (!forces_before_reverse) {
+    setup_checks();
+    compute_forces(vflag, false);
+  }
 }
 
 void FixRBCAreaVolume::min_setup(int vflag)
@@ -346,24 +363,44 @@ void FixRBCAreaVolume::min_setup(int vflag)
 /* ---------------------------------------------------------------------- */
 
 namespace {
-struct ForceVisitor {
-  double **fcell;
-  const std::vector<double> &dUdA, &dUdV;    // per cell
-  const double *face0;                       // reference face areas, face0[cell * cs + type * ts]
+// one pass over the faces: per face with N = (y2 - y1) x (y3 - y1) = 2 A_f n_f
+//   area A_f = |N|/2, gradients dA_f/dy_v = (1/2) n_f x (edge opposite v),
+//   volume V_f = y1 . N / 6 and, summed over the closed surface, dV/dy_v = sum_{f ni v} N_f / 6
+//   (the per-face y_k x y_l / 6 of the divergence theorem differ from N_f/6 by terms that cancel around
+//   every vertex), so the volume gradient costs no cross product and needs no common origin.
+// Per atom it collects the local-area force and the two global gradients sum dA_f/dx, sum dV_f/dx; the
+// global coefficients dU/dA, dU/dV of each cell are applied once the per-cell sums are reduced.
+struct OnePassVisitor {
+  double **g;                 // per atom: [0..2] local-area force, [3..5] dA/dx, [6..8] dV/dx
+  double *av;                 // per cell: area, volume (this rank's faces)
+  double *wa, *wv;            // per cell: sum y (x) dA/dy, sum y (x) dV/dy (6 each), if virial
+  const double *face0;        // reference face areas, face0[cell * cs + type * ts]
   int cs, ts;
   double kd;
-  bool virial;    // accumulate the virial (only when it is requested)
+  bool virial;
   double elocal;
-  double vir[6];
-  int bad;    // index of a degenerate face's first atom, -1 if none
-  int bad2, bad3;
+  double wl[6];               // virial of the local-area forces
+  int bad, bad2, bad3;        // a degenerate face (-1 if none)
+
+  static void tally(double *w, const double *y, const double *f)
+  {
+    w[0] += y[0] * f[0];
+    w[1] += y[1] * f[1];
+    w[2] += y[2] * f[2];
+    w[3] += y[0] * f[1];
+    w[4] += y[0] * f[2];
+    w[5] += y[1] * f[2];
+  }
 
   void operator()(int cell, int i1, int i2, int i3, int type, const double *y1, const double *y2,
                   const double *y3)
   {
-    double ga[3][3], gv[3][3];
-    const double af = RBCGeom::triangle_area_gradient(y1, y2, y3, ga[0], ga[1], ga[2]);
-    if (!(af > 0.0)) {
+    double e12[3], e13[3], N[3];
+    RBCGeom::sub(y2, y1, e12);
+    RBCGeom::sub(y3, y1, e13);
+    RBCGeom::cross(e12, e13, N);
+    const double twoA = RBCGeom::norm(N);
+    if (!(twoA > 0.0)) {
       if (bad < 0) {
         bad = i1;
         bad2 = i2;
@@ -371,55 +408,97 @@ struct ForceVisitor {
       }
       return;
     }
-    RBCGeom::tetra_volume_gradient(y1, y2, y3, gv[0], gv[1], gv[2]);
-    double ca = dUdA[cell];
+    const double af = 0.5 * twoA;
+    av[2 * cell] += af;
+    av[2 * cell + 1] += RBCGeom::dot(y1, N) * (1.0 / 6.0);
+
+    // dA_f/dy_v = (1/2) n x e_v, e_v the edge opposite v (counter-clockwise): e1 = y3 - y2, e2 = y1 - y3,
+    // e3 = y2 - y1
+    double n[3], e[3], ga[3][3];
+    RBCGeom::scale(0.5 / twoA, N, n);
+    RBCGeom::sub(y3, y2, e);
+    RBCGeom::cross(n, e, ga[0]);
+    RBCGeom::scale(-1.0, e13, e);
+    RBCGeom::cross(n, e, ga[1]);
+    RBCGeom::cross(n, e12, ga[2]);
+
+    double cl = 0.0;
     if (kd > 0.0) {
       const double a0 = face0[cell * cs + type * ts];
       const double d = af - a0;
-      ca += kd * d / a0;
+      cl = kd * d / a0;
       elocal += 0.5 * kd * d * d / a0;
     }
-    const double cv = dUdV[cell];
-    double f[3][3];
-    for (int v = 0; v < 3; v++)
-      for (int k = 0; k < 3; k++) f[v][k] = -ca * ga[v][k] - cv * gv[v][k];
-    for (int k = 0; k < 3; k++) {
-      fcell[i1][k] += f[0][k];
-      fcell[i2][k] += f[1][k];
-      fcell[i3][k] += f[2][k];
+    double gv[3];
+    RBCGeom::scale(1.0 / 6.0, N, gv);
+    const int idx[3] = {i1, i2, i3};
+    for (int v = 0; v < 3; v++) {
+      double *gi = g[idx[v]];
+      for (int k = 0; k < 3; k++) {
+        gi[k] -= cl * ga[v][k];
+        gi[3 + k] += ga[v][k];
+        gi[6 + k] += gv[k];
+      }
     }
     if (virial) {
-      vir[0] += y1[0] * f[0][0] + y2[0] * f[1][0] + y3[0] * f[2][0];
-      vir[1] += y1[1] * f[0][1] + y2[1] * f[1][1] + y3[1] * f[2][1];
-      vir[2] += y1[2] * f[0][2] + y2[2] * f[1][2] + y3[2] * f[2][2];
-      vir[3] += y1[0] * f[0][1] + y2[0] * f[1][1] + y3[0] * f[2][1];
-      vir[4] += y1[0] * f[0][2] + y2[0] * f[1][2] + y3[0] * f[2][2];
-      vir[5] += y1[1] * f[0][2] + y2[1] * f[1][2] + y3[1] * f[2][2];
+      const double *y[3] = {y1, y2, y3};
+      double *wac = wa + 6 * cell, *wvc = wv + 6 * cell;
+      double ysum[3];
+      for (int k = 0; k < 3; k++) ysum[k] = y1[k] + y2[k] + y3[k];
+      tally(wvc, ysum, gv);
+      for (int v = 0; v < 3; v++) {
+        double fl[3];
+        RBCGeom::scale(-cl, ga[v], fl);
+        tally(wl, y[v], fl);
+        tally(wac, y[v], ga[v]);
+      }
     }
   }
 };
 }    // namespace
 
-void FixRBCAreaVolume::post_force(int vflag)
+/* ----------------------------------------------------------------------
+   forces, energy and virial of all cells.  add_to_f: add the forces of
+   local and ghost atoms to atom->f before LAMMPS's reverse communication
+   (newton on: called from pre_reverse); otherwise reverse-communicate
+   them here and add them to the local atoms (post_force)
+------------------------------------------------------------------------- */
+
+void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
 {
   v_init(vflag);
 
   if (atom->nmax > nmax) {
     nmax = atom->nmax;
-    memory->destroy(fcell);
-    memory->create(fcell, nmax, 3, "rbc/areavolume:fcell");
+    memory->destroy(grad);
+    memory->create(grad, nmax, 9, "rbc/areavolume:grad");
   }
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  for (int i = 0; i < nall; i++) fcell[i][0] = fcell[i][1] = fcell[i][2] = 0.0;
-
-  cells->update_reference();
-  cells->reduce_area_volume();
+  if (nall > 0) memset(&grad[0][0], 0, sizeof(double) * 9 * (size_t) nall);
 
   const int nc = cells->ncells();
-  std::vector<double> dUdA(nc), dUdV(nc);
+  const bool vir = vflag_global != 0;
+  avbuf.assign(2 * (size_t) nc, 0.0);
+  avsum.resize(2 * (size_t) nc);
+  if (vir) {
+    wa.assign(6 * (size_t) nc, 0.0);
+    wv.assign(6 * (size_t) nc, 0.0);
+  }
+  OnePassVisitor visit{grad, avbuf.data(), wa.data(), wv.data(), face0.data(), face0_cstride, face0_tstride,
+                       kd, vir, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, -1, -1, -1};
+  cells->for_each_face(visit);
+  if (visit.bad >= 0)
+    error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[visit.bad],
+               atom->tag[visit.bad2], atom->tag[visit.bad3], update->ntimestep);
+  MPI_Allreduce(avbuf.data(), avsum.data(), 2 * nc, MPI_DOUBLE, MPI_SUM, world);
+
+  dUdA.resize(nc);
+  dUdV.resize(nc);
   double eglobal = 0.0, evolume = 0.0;
   for (int c = 0; c < nc; c++) {
+    cells->area[c] = avsum[2 * c];
+    cells->volume[c] = avsum[2 * c + 1];
     const double da = cells->area[c] - a0[c], dv = cells->volume[c] - v0[c];
     dUdA[c] = ka * da / a0[c];
     dUdV[c] = kv * dv / v0[c];
@@ -427,29 +506,70 @@ void FixRBCAreaVolume::post_force(int vflag)
     evolume += 0.5 * kv * dv * dv / v0[c];
   }
 
-  ForceVisitor visit{fcell, dUdA, dUdV, face0.data(), face0_cstride, face0_tstride, kd, vflag_global != 0, 0.0,
-                     {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, -1, -1, -1};
-  cells->for_each_face(visit);
-  if (visit.bad >= 0)
-    error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[visit.bad],
-               atom->tag[visit.bad2], atom->tag[visit.bad3], update->ntimestep);
-
-  RBCCompat::reverse_comm_fix(comm, this);
-
+  // F = F_local - dU/dA sum dA_f/dx - dU/dV sum dV_f/dx, on every atom that has faces here
+  const int *mask = atom->mask;
+  const tagint *molecule = atom->molecule;
   double **f = atom->f;
-  for (int i = 0; i < nlocal; i++) {
-    f[i][0] += fcell[i][0];
-    f[i][1] += fcell[i][1];
-    f[i][2] += fcell[i][2];
+  for (int i = 0; i < nall; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const int c = cells->cell_of(molecule[i]);
+    if (c < 0) continue;
+    double *gi = grad[i];
+    const double ca = dUdA[c], cv = dUdV[c];
+    const double fx = gi[0] - ca * gi[3] - cv * gi[6];
+    const double fy = gi[1] - ca * gi[4] - cv * gi[7];
+    const double fz = gi[2] - ca * gi[5] - cv * gi[8];
+    if (add_to_f) {
+      f[i][0] += fx;
+      f[i][1] += fy;
+      f[i][2] += fz;
+    } else {
+      gi[0] = fx;
+      gi[1] = fy;
+      gi[2] = fz;
+    }
+  }
+  if (!add_to_f) {
+    RBCCompat::reverse_comm_fix(comm, this);
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      f[i][0] += grad[i][0];
+      f[i][1] += grad[i][1];
+      f[i][2] += grad[i][2];
+    }
   }
 
-  if (vflag_global)
-    for (int k = 0; k < 6; k++) virial[k] += visit.vir[k];
+  if (vir) {
+    for (int k = 0; k < 6; k++) virial[k] += visit.wl[k];
+    for (int c = 0; c < nc; c++)
+      for (int k = 0; k < 6; k++) virial[k] -= dUdA[c] * wa[6 * c + k] + dUdV[c] * wv[6 * c + k];
+  }
 
   energy_parts[0] = eglobal;
   energy_parts[1] = visit.elocal;
   energy_parts[2] = evolume;
   energy_reduced = 0;
+}
+
+void FixRBCAreaVolume::pre_reverse(int, int vflag)
+{
+  if (forces_before_reverse) compute_forces(vflag, true);
+}
+
+void FixRBCAreaVolume::min_pre_reverse(int eflag, int vflag)
+{
+  pre_reverse(eflag, vflag);
+}
+
+void FixRBCAreaVolume::setup_pre_reverse(int, int vflag)
+{
+  setup_checks();
+  if (forces_before_reverse) compute_forces(vflag, true);
+}
+
+void FixRBCAreaVolume::post_force(int vflag)
+{
+  if (!forces_before_reverse) compute_forces(vflag, false);
 }
 
 void FixRBCAreaVolume::min_post_force(int vflag)
@@ -464,9 +584,9 @@ int FixRBCAreaVolume::pack_reverse_comm(int n, int first, double *buf)
   int m = 0;
   const int last = first + n;
   for (int i = first; i < last; i++) {
-    buf[m++] = fcell[i][0];
-    buf[m++] = fcell[i][1];
-    buf[m++] = fcell[i][2];
+    buf[m++] = grad[i][0];
+    buf[m++] = grad[i][1];
+    buf[m++] = grad[i][2];
   }
   return m;
 }
@@ -476,9 +596,9 @@ void FixRBCAreaVolume::unpack_reverse_comm(int n, int *list, double *buf)
   int m = 0;
   for (int i = 0; i < n; i++) {
     const int j = list[i];
-    fcell[j][0] += buf[m++];
-    fcell[j][1] += buf[m++];
-    fcell[j][2] += buf[m++];
+    grad[j][0] += buf[m++];
+    grad[j][1] += buf[m++];
+    grad[j][2] += buf[m++];
   }
 }
 
@@ -580,6 +700,6 @@ void FixRBCAreaVolume::restart(char *buf)
 
 double FixRBCAreaVolume::memory_usage()
 {
-  return 3.0 * nmax * sizeof(double) + (double) (face_area0.size() + face0.size()) * sizeof(double) +
+  return 9.0 * nmax * sizeof(double) + (double) (face_area0.size() + face0.size()) * sizeof(double) +
       (double) face0_of.size() * (atom->nangletypes + 1) * sizeof(double);
 }

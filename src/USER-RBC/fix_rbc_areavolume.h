@@ -37,6 +37,9 @@ class FixRBCAreaVolume : public Fix {
   void init() override;
   void setup(int) override;
   void min_setup(int) override;
+  void setup_pre_reverse(int, int) override;
+  void pre_reverse(int, int) override;
+  void min_pre_reverse(int, int) override;
   void post_force(int) override;
   void min_post_force(int) override;
   double compute_scalar() override;
@@ -74,8 +77,12 @@ class FixRBCAreaVolume : public Fix {
   int energy_reduced;
   double energy_total[3];
 
-  double **fcell;    // forces on local and ghost atoms before reverse communication
+  int forces_before_reverse;    // newton on: forces added in pre_reverse, LAMMPS communicates them
+  double **grad;    // per local and ghost atom: local-area force, sum dA_f/dx, sum dV_f/dx (9 values)
   int nmax;
+  std::vector<double> avbuf, avsum, wa, wv, dUdA, dUdV;    // per-cell work arrays
+  void compute_forces(int vflag, bool add_to_f);
+  void setup_checks();
 
   void read_faces_file();
   void capture_targets();

@@ -142,21 +142,20 @@ void RBCCells::init()
 }
 
 /* ----------------------------------------------------------------------
-   reference point of every cell = current position of its reference atom
+   reference point of every cell = current unwrapped position of its
+   reference atom
 ------------------------------------------------------------------------- */
 
 void RBCCells::update_reference()
 {
   const int nc = ncells();
   const int nlocal = atom->nlocal;
-  double **x = atom->x;
   std::vector<double> buf(4 * nc, 0.0), sum(4 * nc, 0.0);
+  set_box();
   for (int c = 0; c < nc; c++) {
     const int i = atom->map(reftag[c]);
     if (i >= 0 && i < nlocal) {
-      buf[4 * c] = x[i][0];
-      buf[4 * c + 1] = x[i][1];
-      buf[4 * c + 2] = x[i][2];
+      unwrap(i, &buf[4 * c]);
       buf[4 * c + 3] = 1.0;
     }
   }
@@ -200,29 +199,29 @@ void RBCCells::reduce_area_volume()
 }
 
 /* ----------------------------------------------------------------------
-   mass and center of mass per cell, in the cell frame, wrapped into box
+   mass and center of mass per cell, in the cell frame (unwrapped
+   coordinates), wrapped into the box
 ------------------------------------------------------------------------- */
 
 void RBCCells::reduce_com()
 {
   const int nc = ncells();
   const int nlocal = atom->nlocal;
-  double **x = atom->x;
   const int *mask = atom->mask;
   const int *type = atom->type;
   const tagint *molecule = atom->molecule;
   const double *rmass = atom->rmass;
   const double *tmass = atom->mass;
   std::vector<double> buf(4 * nc, 0.0), sum(4 * nc, 0.0);
-  double d[3];
+  double d[3], u[3];
   set_box();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const int c = cell_of(molecule[i]);
     if (c < 0) continue;
     const double m = rmass ? rmass[i] : tmass[type[i]];
-    RBCGeom::sub(x[i], &ref[3 * c], d);
-    min_image(d);
+    unwrap(i, u);
+    RBCGeom::sub(u, &ref[3 * c], d);
     buf[4 * c] += m * d[0];
     buf[4 * c + 1] += m * d[1];
     buf[4 * c + 2] += m * d[2];
@@ -265,6 +264,30 @@ struct EdgeCollect {
     add(tag[i1], tag[i2], molid[cell]);
     add(tag[i2], tag[i3], molid[cell]);
     add(tag[i3], tag[i1], molid[cell]);
+  }
+};
+
+// extent of every cell in the cell frame, in fractions of the periodic box vectors: a cell whose image
+// flags do not make it contiguous has two faces whose copies of a shared vertex differ by a box vector
+struct FrameExtent {
+  std::vector<double> &lo, &hi;    // 3 per cell
+  const double *h_inv;
+  int triclinic;
+  void operator()(int cell, int, int, int, int, const double *y1, const double *y2, const double *y3)
+  {
+    for (const double *y : {y1, y2, y3}) {
+      double s[3];
+      if (triclinic) {
+        s[0] = h_inv[0] * y[0] + h_inv[5] * y[1] + h_inv[4] * y[2];
+        s[1] = h_inv[1] * y[1] + h_inv[3] * y[2];
+        s[2] = h_inv[2] * y[2];
+      } else
+        for (int k = 0; k < 3; k++) s[k] = y[k] * h_inv[k];
+      for (int k = 0; k < 3; k++) {
+        lo[3 * cell + k] = std::min(lo[3 * cell + k], s[k]);
+        hi[3 * cell + k] = std::max(hi[3 * cell + k], s[k]);
+      }
+    }
   }
 };
 }    // namespace
@@ -359,13 +382,33 @@ void RBCCells::check_surfaces()
   }
   error_all_if(!msg.empty(), msg);
 
-  // 4. consistently oriented closed surfaces: outward iff V > 0
+  // 4. contiguous cells: every periodic extent shorter than the box (exact test of the image flags:
+  // inconsistent flags put two copies of a vertex one box vector apart)
+  {
+    std::vector<double> lo(3 * nc, 1e300), hi(3 * nc, -1e300), glo(3 * nc), ghi(3 * nc);
+    FrameExtent ext{lo, hi, domain->h_inv, domain->triclinic};
+    for_each_face(ext);
+    MPI_Allreduce(lo.data(), glo.data(), 3 * nc, MPI_DOUBLE, MPI_MIN, world);
+    MPI_Allreduce(hi.data(), ghi.data(), 3 * nc, MPI_DOUBLE, MPI_MAX, world);
+    const int per[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
+    const char *axis = domain->triclinic ? "abc" : "xyz";
+    for (int c = 0; c < nc; c++)
+      for (int k = 0; k < 3; k++)
+        if (per[k] && ghi[3 * c + k] - glo[3 * c + k] >= 1.0 - 1e-6)
+          error->all(FLERR,
+                     "{}: molecule {} spans {:.6g} periodic box lengths along {} in unwrapped coordinates: its "
+                     "image flags do not make the cell contiguous (give each atom the image flags of its "
+                     "unwrapped position in the data file, as write_data and the userrbc builders do) or the "
+                     "cell touches its own periodic image",
+                     style, molid[c], ghi[3 * c + k] - glo[3 * c + k], axis[k]);
+  }
+
+  // 5. consistently oriented closed surfaces: outward iff V > 0
   reduce_area_volume();
   for (int c = 0; c < nc; c++)
     if (!(volume[c] > 0.0))
       error->all(FLERR,
                  "{}: molecule {} has volume {:.8g} <= 0: its faces are oriented inward (every face (i, j, k) "
-                 "must be counter-clockwise seen from outside), or the cell is larger than half the periodic "
-                 "box",
+                 "must be counter-clockwise seen from outside)",
                  style, molid[c], volume[c]);
 }

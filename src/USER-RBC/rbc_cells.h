@@ -14,16 +14,18 @@
      periodic "side" that holds one of its atoms, with local atoms of that
      side and ghosts of the others, so exactly one entry has the owned
      copy of the 2nd atom); the other two atoms may be ghosts;
-   - each face is put in one frame per cell: its vertices are closest
-     images of each other (as the angle list holds them: LAMMPS maps the
-     atoms of every bonded-list entry with Domain::closest_image), then
-     the face is shifted by the minimum image
-     of its centroid relative to the cell's reference point (the position
-     of the cell's atom with the smallest ID, broadcast every step).  Cell
-     coordinates y = x - x_ref are consistent over all faces as long as a
-     cell is smaller than half the periodic box, so cells straddling a
-     boundary and split over ranks give exact sums (MPI_Allreduce over a
-     per-cell array of the compacted molecule IDs).
+   - each face is put in one frame per cell, the unwrapped coordinates
+     (image flags) relative to the cell's reference point (the unwrapped
+     position of the cell's atom with the smallest ID, broadcast every
+     step): the owned 2nd atom is unwrapped with its image flags and the
+     other two follow by the edge vectors of the angle-list entry, whose
+     atoms are closest images of each other (LAMMPS maps the atoms of
+     every bonded-list entry with Domain::closest_image).  Cell
+     coordinates y = x_unwrapped - x_ref are the same on all faces and
+     all ranks whatever the size of the cell, provided the image flags
+     make each cell contiguous (check_surfaces() verifies it), so cells
+     straddling a boundary and split over ranks give exact sums
+     (MPI_Allreduce over a per-cell array of the compacted molecule IDs).
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_RBC_CELLS_H
@@ -84,15 +86,21 @@ class RBCCells : protected Pointers {
   // error->all on every rank with the message of the lowest rank that has one (collective)
   void error_all_if(bool mine, const std::string &msg);
 
-  // minimum image: inline for orthogonal boxes, Domain's for triclinic ones
-  void min_image(double *d) const
+  // unwrapped position of local atom i (image flags), inline for orthogonal boxes
+  void unwrap(int i, double *xu) const
   {
+    const double *xi = atom->x[i];
+    const imageint img = atom->image[i];
     if (domain->triclinic) {
-      domain->minimum_image(d);
+      domain->unmap(xi, img, xu);
       return;
     }
-    for (int k = 0; k < 3; k++)
-      if (periodic[k] && std::fabs(d[k]) > half[k]) d[k] -= prd[k] * std::nearbyint(d[k] / prd[k]);
+    const int ix = (int) (img & IMGMASK) - IMGMAX;
+    const int iy = (int) ((img >> IMGBITS) & IMGMASK) - IMGMAX;
+    const int iz = (int) (img >> IMG2BITS) - IMGMAX;
+    xu[0] = xi[0] + ix * prd[0];
+    xu[1] = xi[1] + iy * prd[1];
+    xu[2] = xi[2] + iz * prd[2];
   }
 
   template <class Visitor> void for_each_face(Visitor &visit)
@@ -104,7 +112,7 @@ class RBCCells : protected Pointers {
     int **anglelist = neighbor->anglelist;
     const int nanglelist = neighbor->nanglelist;
     const int nlocal = atom->nlocal;
-    double d2[3], d3[3], c[3], y1[3], y2[3], y3[3];
+    double u2[3], y1[3], y2[3], y3[3];
 
     for (int n = 0; n < nanglelist; n++) {
       const int i1 = anglelist[n][0], i2 = anglelist[n][1], i3 = anglelist[n][2];
@@ -114,15 +122,12 @@ class RBCCells : protected Pointers {
       if (cell < 0) continue;
       // the three atoms of an angle-list entry are closest images of each other (LAMMPS builds the
       // list with Domain::closest_image), so the edge vectors need no minimum-image correction
-      RBCGeom::sub(x[i2], x[i1], d2);
-      RBCGeom::sub(x[i3], x[i1], d3);
+      unwrap(i2, u2);
       const double *r = &ref[3 * cell];
-      for (int k = 0; k < 3; k++) c[k] = x[i1][k] + (d2[k] + d3[k]) / 3.0 - r[k];
-      min_image(c);
       for (int k = 0; k < 3; k++) {
-        y1[k] = c[k] - (d2[k] + d3[k]) / 3.0;
-        y2[k] = y1[k] + d2[k];
-        y3[k] = y1[k] + d3[k];
+        y2[k] = u2[k] - r[k];
+        y1[k] = y2[k] + (x[i1][k] - x[i2][k]);
+        y3[k] = y2[k] + (x[i3][k] - x[i2][k]);
       }
       visit(cell, i1, i2, i3, anglelist[n][3], y1, y2, y3);
     }

@@ -158,6 +158,7 @@ struct DataOptions {
   int dihedral_types = 1;      // dihedral type = 1 + edge % dihedral_types
   bool with_bonds = true;
   std::string style = "molecular";
+  bool zero_images = false;    // write image flags 0 (wrong for cells across a boundary)
 };
 
 inline double wrap(double v, double L)
@@ -168,7 +169,9 @@ inline double wrap(double v, double L)
   return v;
 }
 
-// LAMMPS data file: atom IDs 1.. cell by cell, coordinates wrapped into the box (image flags 0)
+// LAMMPS data file: atom IDs 1.. cell by cell, coordinates wrapped into the box with the image flags of
+// the unwrapped positions (every cell contiguous, as write_data writes it); zero_images: all flags 0
+// instead (cells straddling a boundary are then not contiguous: an input error)
 inline std::string data_file(const std::vector<Cell> &cells, const DataOptions &o = DataOptions())
 {
   long na = 0, nb = 0, nang = 0, nd = 0;
@@ -193,7 +196,14 @@ inline std::string data_file(const std::vector<Cell> &cells, const DataOptions &
   for (const auto &c : cells)
     for (const auto &p : c.mesh->x) {
       s << id++ << " " << c.mol << " 1";
-      for (int k = 0; k < 3; k++) s << " " << wrap(p[k] + c.center[k], o.L);
+      long img[3];
+      for (int k = 0; k < 3; k++) {
+        const double v = p[k] + c.center[k];
+        const double w = wrap(v, o.L);
+        img[k] = std::lround((v - w) / o.L);    // v = w + img * L as closely as doubles allow
+        s << " " << w;
+      }
+      for (int k = 0; k < 3; k++) s << " " << (o.zero_images ? 0L : img[k]);
       s << "\n";
     }
   long off = 0, n = 1;

@@ -258,6 +258,59 @@ TEST(FixRBCAreaVolume, NewtonOnOffAndOneVersusTwoRanks)
   }
 }
 
+// a cell wider than half the box across the x, y and z boundaries (and split over 2 ranks): the unwrapped
+// cell frame gives the exact area and volume and forces that match finite differences; the minimum-image
+// frame about one atom, which the fix used before, fails here (volume wrong by tens of per cent)
+TEST(FixRBCAreaVolume, CellWiderThanHalfTheBox)
+{
+  rbctest::Mesh big = rbctest::subdivide(rbctest::icosahedron(1.0));
+  rbctest::perturb(big, 0.05, 5u);
+  rbctest::stretch(big, 1.9, 1.7, 1.6);    // extent about 3.8 x 3.4 x 3.2 in a box of 6
+  std::vector<rbctest::Cell> cells = {{&big, {5.6, 0.5, 5.7}, 3}, {&sys().m2, {3.0, 2.8, 3.2}, 7}};
+  const std::string data = rbctest::data_file(cells, sys().opt);
+  std::vector<rbctest::V3> y;
+  for (auto &p : big.x) y.push_back({p[0], p[1], p[2]});
+  const double a_ref = (double) rbctest::mesh_area(y, big), v_ref = (double) rbctest::mesh_volume(y, big);
+  for (int k = 0; k < 3; k++) {
+    double lo = 1e9, hi = -1e9;
+    for (auto &p : big.x) lo = std::min(lo, p[k]), hi = std::max(hi, p[k]);
+    ASSERT_GT(hi - lo, 0.5 * L) << "the test cell must be wider than half the box along " << k;
+  }
+  Lammps l;
+  setup(l, true, fix_line("uniform"), data);
+  l.evaluate();
+  EXPECT_LT(rbctest::relerr(fix_array(l, 0, 1), a_ref), 1e-12) << fix_array(l, 0, 1) << " vs " << a_ref;
+  EXPECT_LT(rbctest::relerr(fix_array(l, 0, 2), v_ref), 1e-12) << fix_array(l, 0, 2) << " vs " << v_ref;
+  const auto f = l.gather("f");
+  const double fmax = maxabs(f);
+  double worst = 0;
+  for (tagint id = 1; id <= (tagint) big.nv(); id++)
+    for (int d = 0; d < 3; d++) {
+      const double fd = rbctest::fd_force(l, id, d, 1e-4);
+      const double an = f[3 * (id - 1) + d];
+      const double err = std::fabs(fd - an) / std::max(std::fabs(an), 1e-3 * fmax);
+      worst = std::max(worst, err);
+      EXPECT_LT(err, 1e-6) << "atom " << id << " dim " << d << " fd " << fd << " analytic " << an;
+    }
+  if (rbctest::rank() == 0) std::cout << "[ rbc/areavolume ] wide cell: max relative FD force error " << worst << "\n";
+}
+
+// image flags 0 for a cell across a boundary: not contiguous, an error that says so
+TEST(FixRBCAreaVolume, ImageFlagsNotContiguous)
+{
+  RBC_SERIAL_ONLY();
+  rbctest::DataOptions o = sys().opt;
+  o.zero_images = true;
+  rbctest::expect_error(
+      [&] {
+        Lammps l;
+        setup(l, true, "", rbctest::data_file(sys().cells, o));
+        l.evaluate();
+      },
+      "molecule 3 spans [0-9.]+ periodic box lengths along [xyz] in unwrapped coordinates: its image flags do not "
+      "make the cell contiguous");
+}
+
 TEST(FixRBCAreaVolume, InitialTargetsAndRestart)
 {
   // "initial": zero energy and forces in the first configuration
