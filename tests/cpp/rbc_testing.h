@@ -92,6 +92,18 @@ std::vector<int> inside_closed_surface(const std::vector<double> &x, int nv,
 
 // expect that running body stops LAMMPS with an error whose message matches regex
 namespace rbctest {
+// xorshift64 (Marsaglia 2003): a reproducible stream of doubles in [0, 1) for test inputs
+struct XorShift {
+  unsigned long long s = 88172645463325252ULL;
+  double operator()()
+  {
+    s ^= s << 13;
+    s ^= s >> 7;
+    s ^= s << 17;
+    return (double) (s >> 11) * (1.0 / 9007199254740992.0);
+  }
+};
+
 inline void expect_error(const std::function<void()> &body, const std::string &regex)
 {
 #if RBC_LAMMPS_EXCEPTIONS

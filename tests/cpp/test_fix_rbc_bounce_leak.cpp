@@ -86,13 +86,7 @@ TEST(FixRBCBounceLeak, CellWithCytosolInPlasmaTenThousandSteps)
   std::vector<double> xf;
   std::vector<int> tf;
   {
-    unsigned long long s = 88172645463325252ULL;
-    auto rnd = [&s]() {
-      s ^= s << 13;
-      s ^= s >> 7;
-      s ^= s << 17;
-      return (double) (s >> 11) * (1.0 / 9007199254740992.0);
-    };
+    rbctest::XorShift rnd;
     auto dist2 = [](const double *a, const double *b) {
       double r2 = 0.0;
       for (int k = 0; k < 3; k++) {

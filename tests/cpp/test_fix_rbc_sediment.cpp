@@ -41,13 +41,7 @@ std::string make_data()
     << "0 " << L << " xlo xhi\n0 " << L << " ylo yhi\n0 " << L << " zlo zhi\n\nMasses\n\n";
   for (int t = 1; t <= 4; t++) o << t << " " << masses[t] << "\n";
   o << "\nAtoms # atomic\n\n";
-  unsigned long long s = 88172645463325252ULL;
-  auto rnd = [&s]() {
-    s ^= s << 13;
-    s ^= s >> 7;
-    s ^= s << 17;
-    return (double) (s >> 11) * (1.0 / 9007199254740992.0);
-  };
+  rbctest::XorShift rnd;
   for (int id = 1; id <= NATOMS; id++) o << id << " " << type_of(id) << " " << L * rnd() << " " << L * rnd() << " " << L * rnd() << "\n";
   o << "\nVelocities\n\n";
   for (int id = 1; id <= NATOMS; id++) o << id << " " << rnd() - 0.5 << " " << rnd() - 0.5 << " " << rnd() - 0.5 << "\n";
