@@ -16,8 +16,10 @@
      copy of the 2nd atom); the other two atoms may be ghosts;
    - each face is put in one frame per cell, the unwrapped coordinates
      (image flags) relative to the cell's reference point (the unwrapped
-     position of the cell's atom with the smallest ID, broadcast every
-     step): the owned 2nd atom is unwrapped with its image flags and the
+     position of the cell's atom with the smallest ID, broadcast by
+     update_reference() at every run setup and compute invocation; any
+     point known to all ranks works, it only keeps the numbers small):
+     the owned 2nd atom is unwrapped with its image flags and the
      other two follow by the edge vectors of the angle-list entry, whose
      atoms are closest images of each other (LAMMPS maps the atoms of
      every bonded-list entry with Domain::closest_image).  Cell
@@ -140,17 +142,12 @@ class RBCCells : protected Pointers {
   std::vector<int> dense;        // molecule ID -> cell, when IDs are compact
   tagint maxmol;
   int cell_of_sparse(tagint mol) const;
-  int periodic[3];
-  double prd[3], half[3];
+  double prd[3];
   void set_box()
   {
-    periodic[0] = domain->xperiodic;
-    periodic[1] = domain->yperiodic;
-    periodic[2] = domain->zperiodic;
     prd[0] = domain->xprd;
     prd[1] = domain->yprd;
     prd[2] = domain->zprd;
-    for (int k = 0; k < 3; k++) half[k] = 0.5 * prd[k];
   }
 };
 
