@@ -1,9 +1,9 @@
 """Closed triangulated cell meshes: sphere and Evans–Fung biconcave RBC.
 
 Everything here is deterministic: the same ``nv`` (and options) gives the same vertices and faces, bit for bit, with
-the same numpy/scipy versions on any x86-64 CPU.  No random numbers are used.  The relaxation is chaotic (a change in
-the last bit of one step changes the final mesh), so the construction uses only operations whose results do not
-depend on the SIMD code numpy picks for the CPU: elementwise + − × ÷ and sqrt (exactly rounded), integer powers as
+the same numpy/scipy versions on any x86-64 CPU.  No random numbers are used.  The relaxation amplifies last-bit differences
+of its steps (to about 1e-6 µm in the final vertex positions, enough to change the written templates), so the
+construction uses only operations whose results do not depend on the SIMD code numpy picks for the CPU: elementwise + − × ÷ and sqrt (exactly rounded), integer powers as
 products, transcendental functions from Python's ``math`` (glibc) instead of numpy's vectorised ones (SVML on
 AVX-512 machines), and sums with ``math.fsum`` (exactly rounded, independent of the reduction order).
 
