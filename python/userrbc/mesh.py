@@ -1,11 +1,12 @@
 """Closed triangulated cell meshes: sphere and Evans–Fung biconcave RBC.
 
-Everything here is deterministic: the same ``nv`` (and options) gives the same vertices and faces, bit for bit, with
-the same numpy/scipy versions on any x86-64 CPU.  No random numbers are used.  The relaxation amplifies last-bit differences
-of its steps (to about 1e-6 µm in the final vertex positions, enough to change the written templates), so the
-construction uses only operations whose results do not depend on the SIMD code numpy picks for the CPU: elementwise + − × ÷ and sqrt (exactly rounded), integer powers as
-products, transcendental functions from Python's ``math`` (glibc) instead of numpy's vectorised ones (SVML on
-AVX-512 machines), and sums with ``math.fsum`` (exactly rounded, independent of the reduction order).
+Everything here is deterministic: the same ``nv`` (and options) gives the same vertices and faces, bit for bit,
+with the same numpy/scipy versions on any x86-64 CPU.  No random numbers are used.  The relaxation amplifies
+last-bit differences of its steps (to about 1e-6 µm in the final vertex positions, enough to change the written
+templates), so the construction uses only operations whose results do not depend on the SIMD code numpy picks for
+the CPU: elementwise + − × ÷ and sqrt (exactly rounded), integer powers as products, transcendental functions from
+Python's ``math`` (glibc) instead of numpy's vectorised ones (SVML on AVX-512 machines), and sums with
+``math.fsum`` (exactly rounded, independent of the reduction order).
 
 Construction (``sphere_mesh``, ``rbc_mesh``, ``cell_mesh``):
 
