@@ -345,10 +345,7 @@ def _relax(u: np.ndarray, mapjac, target_len: float, iterations: int) -> np.ndar
     u = u.copy()
     l = target_len
     rc = RELAX_CUTOFF * l
-    sp = RELAX_POWER
-    if int(sp) != sp or sp < 1:
-        raise MeshError(f"RELAX_POWER must be a positive integer, got {sp}")
-    sp = int(sp)
+    sp = RELAX_POWER              # an integer: the power below is a product
     qc = (l / rc) ** (sp + 1)     # a Python float power: glibc's pow, the same on every CPU
     n = len(u)
     for it in range(iterations):

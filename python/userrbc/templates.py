@@ -192,7 +192,7 @@ class Template:
                f"{'um^2' if self.units == 'um' else '(' + _g(self.length_unit) + ' um)^2'})",
                "# columns: face_type i j k A0_i  (i j k = atom IDs in the molecule, counter-clockwise seen from "
                "outside)",
-               f"# nfaces {len(self.faces)} total_area {_g(math.fsum(np.asarray(self.a0, dtype=float).tolist()))}",
+               f"# nfaces {len(self.faces)} total_area {_g(M._fsum(self.a0))}",
                f"# {self.command}"]
         amean = _mean(self.a0)
         out += [f"{n + 1 if sf else 1} {i + 1} {j + 1} {k + 1} {_g(a if sf else amean)}"
@@ -206,9 +206,8 @@ class Template:
 
 
 def _mean(v) -> float:
-    """Exactly rounded mean (math.fsum), the same on every CPU whatever numpy's reduction order."""
-    v = np.asarray(v, dtype=float).ravel()
-    return math.fsum(v.tolist()) / len(v)
+    """Mean from an exactly rounded sum (the same on every CPU whatever numpy's reduction order)."""
+    return M._fsum(v) / np.size(v)
 
 
 def _rel_std(v) -> float:
@@ -216,7 +215,7 @@ def _rel_std(v) -> float:
     v = np.asarray(v, dtype=float).ravel()
     m = _mean(v)
     d = v - m
-    return math.sqrt(math.fsum((d * d).tolist()) / len(v)) / m
+    return math.sqrt(M._fsum(d * d) / len(v)) / m
 
 
 def _special_counts(edges: np.ndarray, nv: int) -> tuple:

@@ -395,12 +395,9 @@ struct OnePassVisitor {
   void operator()(int cell, int i1, int i2, int i3, int type, const double *y1, const double *y2,
                   const double *y3)
   {
-    double e12[3], e13[3], N[3];
-    RBCGeom::sub(y2, y1, e12);
-    RBCGeom::sub(y3, y1, e13);
-    RBCGeom::cross(e12, e13, N);
-    const double twoA = RBCGeom::norm(N);
-    if (!(twoA > 0.0)) {
+    double ga[3][3], N[3];
+    const double af = RBCGeom::triangle_area_gradient(y1, y2, y3, ga[0], ga[1], ga[2], N);
+    if (!(af > 0.0)) {
       if (bad < 0) {
         bad = i1;
         bad2 = i2;
@@ -408,19 +405,8 @@ struct OnePassVisitor {
       }
       return;
     }
-    const double af = 0.5 * twoA;
     av[2 * cell] += af;
     av[2 * cell + 1] += RBCGeom::dot(y1, N) * (1.0 / 6.0);
-
-    // dA_f/dy_v = (1/2) n x e_v, e_v the edge opposite v (counter-clockwise): e1 = y3 - y2, e2 = y1 - y3,
-    // e3 = y2 - y1
-    double n[3], e[3], ga[3][3];
-    RBCGeom::scale(0.5 / twoA, N, n);
-    RBCGeom::sub(y3, y2, e);
-    RBCGeom::cross(n, e, ga[0]);
-    RBCGeom::scale(-1.0, e13, e);
-    RBCGeom::cross(n, e, ga[1]);
-    RBCGeom::cross(n, e12, ga[2]);
 
     double cl = 0.0;
     if (kd > 0.0) {

@@ -151,7 +151,6 @@ void RBCCells::update_reference()
   const int nc = ncells();
   const int nlocal = atom->nlocal;
   std::vector<double> buf(4 * nc, 0.0), sum(4 * nc, 0.0);
-  set_box();
   for (int c = 0; c < nc; c++) {
     const int i = atom->map(reftag[c]);
     if (i >= 0 && i < nlocal) {
@@ -214,7 +213,6 @@ void RBCCells::reduce_com()
   const double *tmass = atom->mass;
   std::vector<double> buf(4 * nc, 0.0), sum(4 * nc, 0.0);
   double d[3], u[3];
-  set_box();
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     const int c = cell_of(molecule[i]);

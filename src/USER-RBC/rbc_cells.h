@@ -88,26 +88,11 @@ class RBCCells : protected Pointers {
   // error->all on every rank with the message of the lowest rank that has one (collective)
   void error_all_if(bool mine, const std::string &msg);
 
-  // unwrapped position of local atom i (image flags), inline for orthogonal boxes
-  void unwrap(int i, double *xu) const
-  {
-    const double *xi = atom->x[i];
-    const imageint img = atom->image[i];
-    if (domain->triclinic) {
-      domain->unmap(xi, img, xu);
-      return;
-    }
-    const int ix = (int) (img & IMGMASK) - IMGMAX;
-    const int iy = (int) ((img >> IMGBITS) & IMGMASK) - IMGMAX;
-    const int iz = (int) (img >> IMG2BITS) - IMGMAX;
-    xu[0] = xi[0] + ix * prd[0];
-    xu[1] = xi[1] + iy * prd[1];
-    xu[2] = xi[2] + iz * prd[2];
-  }
+  // unwrapped position of local atom i (its image flags)
+  void unwrap(int i, double *xu) const { domain->unmap(atom->x[i], atom->image[i], xu); }
 
   template <class Visitor> void for_each_face(Visitor &visit)
   {
-    set_box();
     double **x = atom->x;
     const int *mask = atom->mask;
     const tagint *molecule = atom->molecule;
@@ -142,13 +127,6 @@ class RBCCells : protected Pointers {
   std::vector<int> dense;        // molecule ID -> cell, when IDs are compact
   tagint maxmol;
   int cell_of_sparse(tagint mol) const;
-  double prd[3];
-  void set_box()
-  {
-    prd[0] = domain->xprd;
-    prd[1] = domain->yprd;
-    prd[2] = domain->zprd;
-  }
 };
 
 }    // namespace LAMMPS_NS

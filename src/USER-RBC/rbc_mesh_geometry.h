@@ -80,11 +80,13 @@ namespace RBCGeom {
   }
 
   // area A and dA/dx_i = (1/2) n x (x_k - x_j) for (i, j, k) cyclic;
-  // returns A, or 0 without touching g* when the triangle is degenerate
+  // returns A, or 0 without touching g* when the triangle is degenerate;
+  // Nout (optional) receives the area vector N = 2 A n
   inline double triangle_area_gradient(const double *x1, const double *x2, const double *x3, double *g1,
-                                       double *g2, double *g3)
+                                       double *g2, double *g3, double *Nout = nullptr)
   {
-    double N[3], e[3];
+    double Nbuf[3], e[3];
+    double *N = Nout ? Nout : Nbuf;
     const double twoA = triangle_normal(x1, x2, x3, N);
     if (!(twoA > 0.0)) return 0.0;
     double n[3];
@@ -113,21 +115,6 @@ namespace RBCGeom {
     double c[3];
     cross(x2, x3, c);
     return dot(x1, c) / 6.0;
-  }
-
-  // signed volume and dV/dx1 = x2 x x3 / 6 (cyclic)
-  inline double tetra_volume_gradient(const double *x1, const double *x2, const double *x3, double *g1,
-                                      double *g2, double *g3)
-  {
-    cross(x2, x3, g1);
-    cross(x3, x1, g2);
-    cross(x1, x2, g3);
-    for (int k = 0; k < 3; k++) {
-      g1[k] /= 6.0;
-      g2[k] /= 6.0;
-      g3[k] /= 6.0;
-    }
-    return dot(x1, g1);
   }
 
   // ---------------------------------------------------------------- dihedral angle

@@ -158,6 +158,23 @@ double fd_force(Lammps &l, tagint id, int dim, double h)
   return -(8.0 * (e1p - e1m) - (e2p - e2m)) / (12.0 * h);
 }
 
+double check_fd_forces(Lammps &l, const std::vector<double> &f, tagint first, tagint last, tagint stride,
+                       double tol, double h)
+{
+  double fmax = 0.0;
+  for (double v : f) fmax = std::max(fmax, std::fabs(v));
+  double worst = 0.0;
+  for (tagint id = first; id <= last; id += stride)
+    for (int d = 0; d < 3; d++) {
+      const double fd = fd_force(l, id, d, h);
+      const double an = f[3 * (id - 1) + d];
+      const double err = std::fabs(fd - an) / std::max(std::fabs(an), 1e-3 * fmax);
+      worst = std::max(worst, err);
+      EXPECT_LT(err, tol) << "atom " << id << " dim " << d << " fd " << fd << " analytic " << an;
+    }
+  return worst;
+}
+
 double relerr(double a, double b, double floor)
 {
   const double s = std::max(std::max(std::fabs(a), std::fabs(b)), floor);

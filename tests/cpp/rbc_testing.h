@@ -69,6 +69,12 @@ std::string write_file(const std::string &name, const std::string &text);
 // fourth-order stencil; energy() must re-evaluate the system
 double fd_force(Lammps &l, LAMMPS_NS::tagint id, int dim, double h);
 
+// finite-difference check of the gathered forces f (3 per atom) of atoms first, first + stride, ...
+// <= last: every component must satisfy |fd - f| / max(|f|, 1e-3 max|f|) < tol (one EXPECT per
+// component, naming the atom); returns the largest relative error
+double check_fd_forces(Lammps &l, const std::vector<double> &f, LAMMPS_NS::tagint first, LAMMPS_NS::tagint last,
+                       LAMMPS_NS::tagint stride = 1, double tol = 1e-6, double h = 1e-4);
+
 // route LAMMPS screen output to stderr (death tests match stderr)
 void errors_to_stderr(bool on);
 

@@ -166,17 +166,7 @@ TEST(DihedralRBCBend, FiniteDifferences)
   setup(l, true);
   l.evaluate();
   const auto f = l.gather("f");
-  const double fmax = maxabs(f);
-  double worst = 0;
-  const long n = (long) l.natoms();
-  for (tagint id = 1; id <= n; id++)
-    for (int d = 0; d < 3; d++) {
-      const double fd = rbctest::fd_force(l, id, d, 1e-4);
-      const double an = f[3 * (id - 1) + d];
-      const double err = std::fabs(fd - an) / std::max(std::fabs(an), 1e-3 * fmax);
-      worst = std::max(worst, err);
-      EXPECT_LT(err, 1e-6) << "atom " << id << " dim " << d << " fd " << fd << " analytic " << an;
-    }
+  const double worst = rbctest::check_fd_forces(l, f, 1, (tagint) l.natoms(), 1);
   if (rbctest::rank() == 0) std::cout << "[ rbc/bend ] max relative FD force error " << worst << "\n";
   RecordProperty("max_fd_error", std::to_string(worst));
 }
