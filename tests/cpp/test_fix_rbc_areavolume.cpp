@@ -249,8 +249,8 @@ TEST(FixRBCAreaVolume, NewtonOnOffAndOneVersusTwoRanks)
 }
 
 // a cell wider than half the box across the x, y and z boundaries (and split over 2 ranks): the unwrapped
-// cell frame gives the exact area and volume and forces that match finite differences; the minimum-image
-// frame about one atom, which the fix used before, fails here (volume wrong by tens of per cent)
+// cell frame gives the exact area and volume and forces that match finite differences (the minimum-image
+// frame about one atom, used before, is only consistent for cells within half a box of that atom)
 TEST(FixRBCAreaVolume, CellWiderThanHalfTheBox)
 {
   rbctest::Mesh big = rbctest::subdivide(rbctest::icosahedron(1.0));
