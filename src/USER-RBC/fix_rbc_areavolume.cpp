@@ -10,14 +10,16 @@
 
    Forces: F_i = -sum_faces [ (dU/dA + dU/dA_f) dA_f/dx_i + dU/dV dV_f/dx_i ]
    with A_f the face area and V_f = (1/6) y1 . (y2 x y3) in the cell frame
-   (rbc_cells.h).  One pass over the faces (visited once over all ranks)
-   gives the per-cell sums and, per atom, the local-area force and the two
-   global gradients; the per-cell coefficients dU/dA, dU/dV are applied
-   after one MPI_Allreduce.  Newton on: the forces of ghost atoms go into
-   atom->f before LAMMPS's reverse communication (pre_reverse); newton
-   off: the fix reverse-communicates them.  Virial: sum over the faces of
-   y_i (x) f_i in the cell frame, which is the exact W = sum r f of the
-   cell since the forces of a closed cell sum to zero.
+   (rbc_cells.h).  Two passes over the faces (each face visited once over
+   all ranks): the per-cell area and volume, one MPI_Allreduce, then the
+   forces with the per-cell coefficients dU/dA, dU/dV, written straight
+   into the force array (no per-atom work array with newton on).  Newton
+   on: the forces of ghost atoms go into atom->f before LAMMPS's reverse
+   communication (pre_reverse); newton off: the fix reverse-communicates
+   them.  Virial: sum over the faces of y_i (x) f_i, the area forces of
+   each face with its own positions (they sum to zero per face), the
+   volume forces in the cell frame; the exact W = sum r f of the cell
+   since the forces of a closed cell sum to zero.
 ------------------------------------------------------------------------- */
 
 #include "fix_rbc_areavolume.h"
@@ -363,41 +365,30 @@ void FixRBCAreaVolume::min_setup(int vflag)
 /* ---------------------------------------------------------------------- */
 
 namespace {
-// one pass over the faces: per face with N = (y2 - y1) x (y3 - y1) = 2 A_f n_f
-//   area A_f = |N|/2, gradients dA_f/dy_v = (1/2) n_f x (edge opposite v),
-//   volume V_f = y1 . N / 6 and, summed over the closed surface, dV/dy_v = sum_{f ni v} N_f / 6
-//   (the per-face y_k x y_l / 6 of the divergence theorem differ from N_f/6 by terms that cancel around
-//   every vertex), so the volume gradient costs no cross product and needs no common origin.
-// Per atom it collects the local-area force and the two global gradients sum dA_f/dx, sum dV_f/dx; the
-// global coefficients dU/dA, dU/dV of each cell are applied once the per-cell sums are reduced.
-struct OnePassVisitor {
-  double **g;                 // per atom: [0..2] local-area force, [3..5] dA/dx, [6..8] dV/dx
-  double *av;                 // per cell: area, volume (this rank's faces)
-  double *wa, *wv;            // per cell: sum y (x) dA/dy, sum y (x) dV/dy (6 each), if virial
-  const double *face0;        // reference face areas, face0[cell * cs + type * ts]
-  int cs, ts;
-  double kd;
+void tally(double *w, const double *y, const double *f)
+{
+  w[0] += y[0] * f[0];
+  w[1] += y[1] * f[1];
+  w[2] += y[2] * f[2];
+  w[3] += y[0] * f[1];
+  w[4] += y[0] * f[2];
+  w[5] += y[1] * f[2];
+}
+
+// pass 1, in the cell frame: per face N = (y2 - y1) x (y3 - y1) = 2 A_f n_f, area A_f = |N|/2 and
+// volume V_f = y1 . N / 6; for the virial also sum_f (y1 + y2 + y3) (x) N_f / 6 per cell
+struct AreaVolumeVisitor {
+  double *av;    // per cell: area, volume (this rank's faces)
+  double *wv;    // per cell: 6 virial components of the volume gradient, if virial
   bool virial;
-  double elocal;
-  double wl[6];               // virial of the local-area forces
-  int bad, bad2, bad3;        // a degenerate face (-1 if none)
+  int bad, bad2, bad3;    // a degenerate face (-1 if none)
 
-  static void tally(double *w, const double *y, const double *f)
-  {
-    w[0] += y[0] * f[0];
-    w[1] += y[1] * f[1];
-    w[2] += y[2] * f[2];
-    w[3] += y[0] * f[1];
-    w[4] += y[0] * f[2];
-    w[5] += y[1] * f[2];
-  }
-
-  void operator()(int cell, int i1, int i2, int i3, int type, const double *y1, const double *y2,
+  void operator()(int cell, int i1, int i2, int i3, int, const double *y1, const double *y2,
                   const double *y3)
   {
-    double ga[3][3], N[3];
-    const double af = RBCGeom::triangle_area_gradient(y1, y2, y3, ga[0], ga[1], ga[2], N);
-    if (!(af > 0.0)) {
+    double N[3];
+    const double twoA = RBCGeom::triangle_normal(y1, y2, y3, N);
+    if (!(twoA > 0.0)) {
       if (bad < 0) {
         bad = i1;
         bad2 = i2;
@@ -405,38 +396,61 @@ struct OnePassVisitor {
       }
       return;
     }
-    av[2 * cell] += af;
+    av[2 * cell] += 0.5 * twoA;
     av[2 * cell + 1] += RBCGeom::dot(y1, N) * (1.0 / 6.0);
+    if (virial) {
+      double ysum[3], gv[3];
+      for (int k = 0; k < 3; k++) ysum[k] = y1[k] + y2[k] + y3[k];
+      RBCGeom::scale(1.0 / 6.0, N, gv);
+      tally(wv + 6 * cell, ysum, gv);
+    }
+  }
+};
 
-    double cl = 0.0;
+// pass 2, with the positions of the face's own angle-list entry: once dU/dA and dU/dV of every cell
+// are known, F_v = -(dU/dA + dU/dA_f) dA_f/dx_v - dU/dV N_f/6, dA_f/dx_v = (1/2) n_f x (edge opposite v).
+// Summed over the closed surface, N_f/6 per vertex is dV/dx_v (the per-face y_k x y_l / 6 of the
+// divergence theorem differ from it by terms that cancel around every vertex), so the volume force
+// needs no cross product and no common origin.  The area forces of one face sum to zero, so their
+// virial y (x) F needs no common origin either.
+struct ForceVisitor {
+  double **f;
+  const double *dUdA, *dUdV;    // per cell
+  const double *face0;          // reference face areas, face0[cell * cs + type * ts]
+  int cs, ts;
+  double kd;
+  bool virial;
+  double elocal;
+  double w[6];    // virial of the area forces
+
+  void operator()(int cell, int i1, int i2, int i3, int type, const double *x1, const double *x2,
+                  const double *x3)
+  {
+    double g[3][3], N[3];
+    const double af = RBCGeom::triangle_area_gradient(x1, x2, x3, g[0], g[1], g[2], N);
+    if (!(af > 0.0)) return;    // reported by pass 1
+    double ca = dUdA[cell];
     if (kd > 0.0) {
       const double a0 = face0[cell * cs + type * ts];
       const double d = af - a0;
-      cl = kd * d / a0;
+      ca += kd * d / a0;
       elocal += 0.5 * kd * d * d / a0;
     }
-    double gv[3];
-    RBCGeom::scale(1.0 / 6.0, N, gv);
+    const double cv = dUdV[cell] * (1.0 / 6.0);
+    const double fv[3] = {-cv * N[0], -cv * N[1], -cv * N[2]};
     const int idx[3] = {i1, i2, i3};
     for (int v = 0; v < 3; v++) {
-      double *gi = g[idx[v]];
-      for (int k = 0; k < 3; k++) {
-        gi[k] -= cl * ga[v][k];
-        gi[3 + k] += ga[v][k];
-        gi[6 + k] += gv[k];
-      }
+      double *fi = f[idx[v]];
+      fi[0] += fv[0] - ca * g[v][0];
+      fi[1] += fv[1] - ca * g[v][1];
+      fi[2] += fv[2] - ca * g[v][2];
     }
     if (virial) {
-      const double *y[3] = {y1, y2, y3};
-      double *wac = wa + 6 * cell, *wvc = wv + 6 * cell;
-      double ysum[3];
-      for (int k = 0; k < 3; k++) ysum[k] = y1[k] + y2[k] + y3[k];
-      tally(wvc, ysum, gv);
+      const double *x[3] = {x1, x2, x3};
       for (int v = 0; v < 3; v++) {
-        double fl[3];
-        RBCGeom::scale(-cl, ga[v], fl);
-        tally(wl, y[v], fl);
-        tally(wac, y[v], ga[v]);
+        double fa[3];
+        RBCGeom::scale(-ca, g[v], fa);
+        tally(w, x[v], fa);
       }
     }
   }
@@ -444,39 +458,30 @@ struct OnePassVisitor {
 }    // namespace
 
 /* ----------------------------------------------------------------------
-   forces, energy and virial of all cells.  add_to_f: add the forces of
-   local and ghost atoms to atom->f before LAMMPS's reverse communication
-   (newton on: called from pre_reverse); otherwise reverse-communicate
-   them here and add them to the local atoms (post_force)
+   forces, energy and virial of all cells: the per-cell area and volume
+   (pass 1 over the faces, MPI_Allreduce), then the forces (pass 2).
+   add_to_f: add the forces of local and ghost atoms to atom->f before
+   LAMMPS's reverse communication (newton on: called from pre_reverse);
+   otherwise reverse-communicate them here and add them to the local
+   atoms (post_force)
 ------------------------------------------------------------------------- */
 
 void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
 {
   v_init(vflag);
 
-  if (atom->nmax > nmax) {
-    nmax = atom->nmax;
-    memory->destroy(grad);
-    memory->create(grad, nmax, 9, "rbc/areavolume:grad");
-  }
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  if (nall > 0) memset(&grad[0][0], 0, sizeof(double) * 9 * (size_t) nall);
-
   const int nc = cells->ncells();
   const bool vir = vflag_global != 0;
   avbuf.assign(2 * (size_t) nc, 0.0);
   avsum.resize(2 * (size_t) nc);
-  if (vir) {
-    wa.assign(6 * (size_t) nc, 0.0);
-    wv.assign(6 * (size_t) nc, 0.0);
-  }
-  OnePassVisitor visit{grad, avbuf.data(), wa.data(), wv.data(), face0.data(), face0_cstride, face0_tstride,
-                       kd, vir, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, -1, -1, -1};
-  cells->for_each_face(visit);
-  if (visit.bad >= 0)
-    error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[visit.bad],
-               atom->tag[visit.bad2], atom->tag[visit.bad3], update->ntimestep);
+  if (vir) wv.assign(6 * (size_t) nc, 0.0);
+
+  AreaVolumeVisitor av{avbuf.data(), wv.data(), vir, -1, -1, -1};
+  cells->for_each_face(av);
+  if (av.bad >= 0)
+    error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[av.bad],
+               atom->tag[av.bad2], atom->tag[av.bad3], update->ntimestep);
   MPI_Allreduce(avbuf.data(), avsum.data(), 2 * nc, MPI_DOUBLE, MPI_SUM, world);
 
   dUdA.resize(nc);
@@ -492,31 +497,24 @@ void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
     evolume += 0.5 * kv * dv * dv / v0[c];
   }
 
-  // F = F_local - dU/dA sum dA_f/dx - dU/dV sum dV_f/dx, on every atom that has faces here
-  const int *mask = atom->mask;
-  const tagint *molecule = atom->molecule;
-  double **f = atom->f;
-  for (int i = 0; i < nall; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    const int c = cells->cell_of(molecule[i]);
-    if (c < 0) continue;
-    double *gi = grad[i];
-    const double ca = dUdA[c], cv = dUdV[c];
-    const double fx = gi[0] - ca * gi[3] - cv * gi[6];
-    const double fy = gi[1] - ca * gi[4] - cv * gi[7];
-    const double fz = gi[2] - ca * gi[5] - cv * gi[8];
-    if (add_to_f) {
-      f[i][0] += fx;
-      f[i][1] += fy;
-      f[i][2] += fz;
-    } else {
-      gi[0] = fx;
-      gi[1] = fy;
-      gi[2] = fz;
+  double **fout = atom->f;
+  if (!add_to_f) {
+    if (atom->nmax > nmax) {
+      nmax = atom->nmax;
+      memory->destroy(grad);
+      memory->create(grad, nmax, 3, "rbc/areavolume:grad");
     }
+    const int nall = nlocal + atom->nghost;
+    if (nall > 0) memset(&grad[0][0], 0, sizeof(double) * 3 * (size_t) nall);
+    fout = grad;
   }
+  ForceVisitor fv{fout, dUdA.data(), dUdV.data(), face0.data(), face0_cstride, face0_tstride, kd, vir, 0.0,
+                  {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  cells->for_each_face_local(fv);
   if (!add_to_f) {
     RBCCompat::reverse_comm_fix(comm, this);
+    const int *mask = atom->mask;
+    double **f = atom->f;
     for (int i = 0; i < nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;
       f[i][0] += grad[i][0];
@@ -526,13 +524,13 @@ void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
   }
 
   if (vir) {
-    for (int k = 0; k < 6; k++) virial[k] += visit.wl[k];
+    for (int k = 0; k < 6; k++) virial[k] += fv.w[k];
     for (int c = 0; c < nc; c++)
-      for (int k = 0; k < 6; k++) virial[k] -= dUdA[c] * wa[6 * c + k] + dUdV[c] * wv[6 * c + k];
+      for (int k = 0; k < 6; k++) virial[k] -= dUdV[c] * wv[6 * c + k];
   }
 
   energy_parts[0] = eglobal;
-  energy_parts[1] = visit.elocal;
+  energy_parts[1] = fv.elocal;
   energy_parts[2] = evolume;
   energy_reduced = 0;
 }
@@ -686,6 +684,6 @@ void FixRBCAreaVolume::restart(char *buf)
 
 double FixRBCAreaVolume::memory_usage()
 {
-  return 9.0 * nmax * sizeof(double) + (double) (face_area0.size() + face0.size()) * sizeof(double) +
+  return 3.0 * nmax * sizeof(double) + (double) (face_area0.size() + face0.size()) * sizeof(double) +
       (double) face0_of.size() * (atom->nangletypes + 1) * sizeof(double);
 }

@@ -78,9 +78,9 @@ class FixRBCAreaVolume : public Fix {
   double energy_total[3];
 
   int forces_before_reverse;    // newton on: forces added in pre_reverse, LAMMPS communicates them
-  double **grad;    // per local and ghost atom: local-area force, sum dA_f/dx, sum dV_f/dx (9 values)
+  double **grad;    // newton off: forces on local and ghost atoms, reverse-communicated by the fix
   int nmax;
-  std::vector<double> avbuf, avsum, wa, wv, dUdA, dUdV;    // per-cell work arrays
+  std::vector<double> avbuf, avsum, wv, dUdA, dUdV;    // per-cell work arrays
   void compute_forces(int vflag, bool add_to_f);
   void setup_checks();
 
