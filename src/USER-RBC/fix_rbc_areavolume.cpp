@@ -11,9 +11,10 @@
    Forces: F_i = -sum_faces [ (dU/dA + dU/dA_f) dA_f/dx_i + dU/dV dV_f/dx_i ]
    with A_f the face area and V_f = (1/6) y1 . (y2 x y3) in the cell frame
    (rbc_cells.h).  Two passes over the faces (each face visited once over
-   all ranks): the per-cell area and volume, one MPI_Allreduce, then the
-   forces with the per-cell coefficients dU/dA, dU/dV, written straight
-   into the force array (no per-atom work array with newton on).  Newton
+   all ranks): the per-cell area and volume (keeping each face's unit
+   normal and area), one MPI_Allreduce, then the forces with the per-cell
+   coefficients dU/dA, dU/dV, written straight into the force array (no
+   per-atom work array with newton on).  Newton
    on: the forces of ghost atoms go into atom->f before LAMMPS's reverse
    communication (pre_reverse); newton off: the fix reverse-communicates
    them.  Virial: sum over the faces of y_i (x) f_i, the area forces of
@@ -29,6 +30,7 @@
 #include "error.h"
 #include "force.h"
 #include "memory.h"
+#include "neighbor.h"
 #include "update.h"
 
 #include "rbc_cells.h"
@@ -375,27 +377,39 @@ void tally(double *w, const double *y, const double *f)
   w[5] += y[1] * f[2];
 }
 
-// pass 1, in the cell frame: per face N = (y2 - y1) x (y3 - y1) = 2 A_f n_f, area A_f = |N|/2 and
-// volume V_f = y1 . N / 6; for the virial also sum_f (y1 + y2 + y3) (x) N_f / 6 per cell
+// pass 1: per face the area vector N = (x2 - x1) x (x3 - x1) = 2 A_f n_f from the positions of the
+// face's own angle-list entry, area A_f = |N|/2 and volume V_f = y1 . N / 6 with y1 in the cell frame;
+// the unit normal and the area are kept for pass 2; for the virial also sum_f (y1 + y2 + y3) (x) N_f / 6
+// per cell
 struct AreaVolumeVisitor {
-  double *av;    // per cell: area, volume (this rank's faces)
-  double *wv;    // per cell: 6 virial components of the volume gradient, if virial
+  double **x;
+  double *av;       // per cell: area, volume (this rank's faces)
+  double *wv;       // per cell: 6 virial components of the volume gradient, if virial
+  double *face;     // per visited face: n_f, A_f
   bool virial;
+  int nface;
   int bad, bad2, bad3;    // a degenerate face (-1 if none)
 
   void operator()(int cell, int i1, int i2, int i3, int, const double *y1, const double *y2,
                   const double *y3)
   {
     double N[3];
-    const double twoA = RBCGeom::triangle_normal(y1, y2, y3, N);
+    const double twoA = RBCGeom::triangle_normal(x[i1], x[i2], x[i3], N);
+    double *fc = face + 4 * nface++;
     if (!(twoA > 0.0)) {
       if (bad < 0) {
         bad = i1;
         bad2 = i2;
         bad3 = i3;
       }
+      fc[0] = fc[1] = fc[2] = fc[3] = 0.0;
       return;
     }
+    const double inv = 1.0 / twoA;
+    fc[0] = N[0] * inv;
+    fc[1] = N[1] * inv;
+    fc[2] = N[2] * inv;
+    fc[3] = 0.5 * twoA;
     av[2 * cell] += 0.5 * twoA;
     av[2 * cell + 1] += RBCGeom::dot(y1, N) * (1.0 / 6.0);
     if (virial) {
@@ -407,28 +421,29 @@ struct AreaVolumeVisitor {
   }
 };
 
-// pass 2, with the positions of the face's own angle-list entry: once dU/dA and dU/dV of every cell
-// are known, F_v = -(dU/dA + dU/dA_f) dA_f/dx_v - dU/dV N_f/6, dA_f/dx_v = (1/2) n_f x (edge opposite v).
-// Summed over the closed surface, N_f/6 per vertex is dV/dx_v (the per-face y_k x y_l / 6 of the
-// divergence theorem differ from it by terms that cancel around every vertex), so the volume force
-// needs no cross product and no common origin.  The area forces of one face sum to zero, so their
-// virial y (x) F needs no common origin either.
+// pass 2, the same faces in the same order, with the positions of the face's own angle-list entry:
+// once dU/dA and dU/dV of every cell are known, F_v = -(dU/dA + dU/dA_f) dA_f/dx_v - dU/dV N_f/6,
+// dA_f/dx_v = (1/2) n_f x (edge opposite v).  Summed over the closed surface, N_f/6 per vertex is
+// dV/dx_v (the per-face y_k x y_l / 6 of the divergence theorem differ from it by terms that cancel
+// around every vertex), so the volume force needs no cross product and no common origin.  The area
+// forces of one face sum to zero, so their virial y (x) F needs no common origin either.
 struct ForceVisitor {
   double **f;
+  const double *face;           // per visited face: n_f, A_f (pass 1)
   const double *dUdA, *dUdV;    // per cell
   const double *face0;          // reference face areas, face0[cell * cs + type * ts]
   int cs, ts;
   double kd;
   bool virial;
+  int nface;
   double elocal;
   double w[6];    // virial of the area forces
 
   void operator()(int cell, int i1, int i2, int i3, int type, const double *x1, const double *x2,
                   const double *x3)
   {
-    double g[3][3], N[3];
-    const double af = RBCGeom::triangle_area_gradient(x1, x2, x3, g[0], g[1], g[2], N);
-    if (!(af > 0.0)) return;    // reported by pass 1
+    const double *fc = face + 4 * nface++;
+    const double *n = fc, af = fc[3];
     double ca = dUdA[cell];
     if (kd > 0.0) {
       const double a0 = face0[cell * cs + type * ts];
@@ -436,21 +451,24 @@ struct ForceVisitor {
       ca += kd * d / a0;
       elocal += 0.5 * kd * d * d / a0;
     }
-    const double cv = dUdV[cell] * (1.0 / 6.0);
-    const double fv[3] = {-cv * N[0], -cv * N[1], -cv * N[2]};
+    // F_v = -ca/2 n x e_v - cv N/6 = -(ca/2) n x e_v - (cv A/3) n
+    const double h = 0.5 * ca, cvn = dUdV[cell] * af * (1.0 / 3.0);
+    const double e[3][3] = {{x3[0] - x2[0], x3[1] - x2[1], x3[2] - x2[2]},
+                            {x1[0] - x3[0], x1[1] - x3[1], x1[2] - x3[2]},
+                            {x2[0] - x1[0], x2[1] - x1[1], x2[2] - x1[2]}};
     const int idx[3] = {i1, i2, i3};
     for (int v = 0; v < 3; v++) {
+      double g[3];
+      RBCGeom::cross(n, e[v], g);
       double *fi = f[idx[v]];
-      fi[0] += fv[0] - ca * g[v][0];
-      fi[1] += fv[1] - ca * g[v][1];
-      fi[2] += fv[2] - ca * g[v][2];
-    }
-    if (virial) {
-      const double *x[3] = {x1, x2, x3};
-      for (int v = 0; v < 3; v++) {
+      fi[0] -= h * g[0] + cvn * n[0];
+      fi[1] -= h * g[1] + cvn * n[1];
+      fi[2] -= h * g[2] + cvn * n[2];
+      if (virial) {
+        const double *xv = v == 0 ? x1 : (v == 1 ? x2 : x3);
         double fa[3];
-        RBCGeom::scale(-ca, g[v], fa);
-        tally(w, x[v], fa);
+        RBCGeom::scale(-h, g, fa);
+        tally(w, xv, fa);
       }
     }
   }
@@ -477,7 +495,9 @@ void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
   avsum.resize(2 * (size_t) nc);
   if (vir) wv.assign(6 * (size_t) nc, 0.0);
 
-  AreaVolumeVisitor av{avbuf.data(), wv.data(), vir, -1, -1, -1};
+  const size_t nentries = neighbor->nanglelist;    // at least the faces visited on this rank
+  if (facebuf.size() < 4 * nentries) facebuf.resize(4 * nentries);
+  AreaVolumeVisitor av{atom->x, avbuf.data(), wv.data(), facebuf.data(), vir, 0, -1, -1, -1};
   cells->for_each_face(av);
   if (av.bad >= 0)
     error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[av.bad],
@@ -508,8 +528,8 @@ void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
     if (nall > 0) memset(&grad[0][0], 0, sizeof(double) * 3 * (size_t) nall);
     fout = grad;
   }
-  ForceVisitor fv{fout, dUdA.data(), dUdV.data(), face0.data(), face0_cstride, face0_tstride, kd, vir, 0.0,
-                  {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  ForceVisitor fv{fout, facebuf.data(), dUdA.data(), dUdV.data(), face0.data(), face0_cstride, face0_tstride,
+                  kd, vir, 0, 0.0, {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
   cells->for_each_face_local(fv);
   if (!add_to_f) {
     RBCCompat::reverse_comm_fix(comm, this);
@@ -684,6 +704,7 @@ void FixRBCAreaVolume::restart(char *buf)
 
 double FixRBCAreaVolume::memory_usage()
 {
-  return 3.0 * nmax * sizeof(double) + (double) (face_area0.size() + face0.size()) * sizeof(double) +
+  return 3.0 * nmax * sizeof(double) +
+      (double) (face_area0.size() + face0.size() + facebuf.size()) * sizeof(double) +
       (double) face0_of.size() * (atom->nangletypes + 1) * sizeof(double);
 }

@@ -81,6 +81,7 @@ class FixRBCAreaVolume : public Fix {
   double **grad;    // newton off: forces on local and ghost atoms, reverse-communicated by the fix
   int nmax;
   std::vector<double> avbuf, avsum, wv, dUdA, dUdV;    // per-cell work arrays
+  std::vector<double> facebuf;    // per face of this rank: unit normal and area (pass 1 -> pass 2)
   void compute_forces(int vflag, bool add_to_f);
   void setup_checks();
 
