@@ -86,7 +86,7 @@ void DihedralRBCBend::compute(int eflag, int vflag)
     const int i4 = dihedrallist[n][3];
     const int type = dihedrallist[n][4];
 
-    // RBCGeom::dihedral_angle_gradient, inlined with three divisions instead of six:
+    // RBCGeom::dihedral_angle_gradient, inlined with one division instead of six:
     // vb1 = x1 - x2, e = vb2 = x3 - x2, vb3 = x4 - x3; N1 = (x2-x1) x e = e x vb1,
     // N2 = (x3-x4) x (x2-x3) = vb3 x e
     const double *x1 = x[i1], *x2 = x[i2], *x3 = x[i3], *x4 = x[i4];
@@ -98,12 +98,14 @@ void DihedralRBCBend::compute(int eflag, int vflag)
     RBCGeom::cross(vb3, e, N2);
     const double n1sq = RBCGeom::dot(N1, N1), n2sq = RBCGeom::dot(N2, N2), esq = RBCGeom::dot(e, e);
     if (!(n1sq > 0.0) || !(n2sq > 0.0) || !(esq > 0.0)) degenerate(i1, i2, i3, i4);
-    const double in1 = 1.0 / n1sq, in2 = 1.0 / n2sq, inesq = 1.0 / esq;
+    // t = 1/(|N1| |N2| |e|); then 1/|N1|^2 = |N2|^2 |e|^2 t^2 and so on
+    const double t = 1.0 / std::sqrt(n1sq * n2sq * esq), t2 = t * t;
     const double elen = std::sqrt(esq);
-    const double inv12 = std::sqrt(in1 * in2);
+    const double in1 = n2sq * esq * t2, in2 = n1sq * esq * t2, inesq = n1sq * n2sq * t2;
+    const double inv12 = t * elen;
     RBCGeom::cross(N1, N2, c12);
     const double cos_t = RBCGeom::dot(N1, N2) * inv12;
-    const double sin_t = RBCGeom::dot(c12, e) * inv12 * elen * inesq;
+    const double sin_t = RBCGeom::dot(c12, e) * t;
 
     // cos and sin of (theta - theta0); F_i = -dU/dtheta dtheta/dx_i (gradients in rbc_mesh_geometry.h)
     const double c = cos_t * cos0[type] + sin_t * sin0[type];

@@ -367,14 +367,15 @@ void FixRBCAreaVolume::min_setup(int vflag)
 /* ---------------------------------------------------------------------- */
 
 namespace {
-void tally(double *w, const double *y, const double *f)
+// w += y (x) (s f), the 6 components xx yy zz xy xz yz
+void tally(double *w, const double *y, const double *f, double s = 1.0)
 {
-  w[0] += y[0] * f[0];
-  w[1] += y[1] * f[1];
-  w[2] += y[2] * f[2];
-  w[3] += y[0] * f[1];
-  w[4] += y[0] * f[2];
-  w[5] += y[1] * f[2];
+  w[0] += s * y[0] * f[0];
+  w[1] += s * y[1] * f[1];
+  w[2] += s * y[2] * f[2];
+  w[3] += s * y[0] * f[1];
+  w[4] += s * y[0] * f[2];
+  w[5] += s * y[1] * f[2];
 }
 
 // pass 1: per face the area vector N = (x2 - x1) x (x3 - x1) = 2 A_f n_f from the positions of the
@@ -451,26 +452,31 @@ struct ForceVisitor {
       ca += kd * d / a0;
       elocal += 0.5 * kd * d * d / a0;
     }
-    // F_v = -ca/2 n x e_v - cv N/6 = -(ca/2) n x e_v - (cv A/3) n
+    // F_v = -ca/2 n x e_v - cv N/6 = -(ca/2) n x e_v - (cv A/3) n, e_v the edge opposite v
     const double h = 0.5 * ca, cvn = dUdV[cell] * af * (1.0 / 3.0);
-    const double e[3][3] = {{x3[0] - x2[0], x3[1] - x2[1], x3[2] - x2[2]},
-                            {x1[0] - x3[0], x1[1] - x3[1], x1[2] - x3[2]},
-                            {x2[0] - x1[0], x2[1] - x1[1], x2[2] - x1[2]}};
-    const int idx[3] = {i1, i2, i3};
-    for (int v = 0; v < 3; v++) {
-      double g[3];
-      RBCGeom::cross(n, e[v], g);
-      double *fi = f[idx[v]];
-      fi[0] -= h * g[0] + cvn * n[0];
-      fi[1] -= h * g[1] + cvn * n[1];
-      fi[2] -= h * g[2] + cvn * n[2];
-      if (virial) {
-        const double *xv = v == 0 ? x1 : (v == 1 ? x2 : x3);
-        double fa[3];
-        RBCGeom::scale(-h, g, fa);
-        tally(w, xv, fa);
-      }
-    }
+    const double vn[3] = {cvn * n[0], cvn * n[1], cvn * n[2]};
+    double e[3], g[3];
+    double *fi = f[i1];
+    RBCGeom::sub(x3, x2, e);
+    RBCGeom::cross(n, e, g);
+    fi[0] -= h * g[0] + vn[0];
+    fi[1] -= h * g[1] + vn[1];
+    fi[2] -= h * g[2] + vn[2];
+    if (virial) tally(w, x1, g, -h);
+    fi = f[i2];
+    RBCGeom::sub(x1, x3, e);
+    RBCGeom::cross(n, e, g);
+    fi[0] -= h * g[0] + vn[0];
+    fi[1] -= h * g[1] + vn[1];
+    fi[2] -= h * g[2] + vn[2];
+    if (virial) tally(w, x2, g, -h);
+    fi = f[i3];
+    RBCGeom::sub(x2, x1, e);
+    RBCGeom::cross(n, e, g);
+    fi[0] -= h * g[0] + vn[0];
+    fi[1] -= h * g[1] + vn[1];
+    fi[2] -= h * g[2] + vn[2];
+    if (virial) tally(w, x3, g, -h);
   }
 };
 }    // namespace
