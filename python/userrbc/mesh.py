@@ -47,6 +47,7 @@ __all__ = [
     "edges", "dihedrals", "face_areas", "face_normals", "edge_lengths", "area", "volume", "reduced_volume",
     "euler_characteristic", "check_closed", "check_orientation", "check_mesh", "is_closed",
     "is_consistently_oriented", "spontaneous_angle", "expected_edge_length", "evans_fung_continuum",
+    "oblate_reference",
 ]
 
 #: Evans–Fung parameters (Evans & Fung 1972, as in Fedosov 2010): diameter in µm and shape coefficients.
@@ -553,7 +554,8 @@ def cell_mesh(shape: str, nv: int, total_area: float = A0_RBC, iterations: int =
     X = X * math.sqrt(total_area / area(X, faces))
     check_mesh(X, faces)
     return Mesh(vertices=X, faces=faces, shape=shape,
-                info={"relax_iterations": iterations if nv >= 8 else 0, "scale": math.sqrt(total_area / a)})
+                info={"relax_iterations": iterations if nv >= 8 else 0, "scale": math.sqrt(total_area / a),
+                      "sphere_points": u})
 
 
 def rbc_mesh(nv: int = 500, total_area: float = A0_RBC, **kw) -> Mesh:
@@ -564,6 +566,49 @@ def rbc_mesh(nv: int = 500, total_area: float = A0_RBC, **kw) -> Mesh:
 def sphere_mesh(nv: int = 500, total_area: float = A0_RBC, **kw) -> Mesh:
     """Sphere with ``nv`` vertices and area ``total_area`` (µm²)."""
     return cell_mesh("sphere", nv, total_area, **kw)
+
+
+def oblate_reference(mesh: Mesh, reduced_volume_target: float) -> tuple:
+    """Stress-free reference vertices for ``mesh``: an oblate spheroid (symmetry axis z) with the reduced volume
+    ``reduced_volume_target`` (of the triangulated surface) and the same area as ``mesh``, every vertex placed
+    at the image of the same unit-sphere point as in ``mesh`` (a material point keeps its sphere coordinates,
+    which both the Evans–Fung map and the spheroid map X = (x, y, q·z) preserve in the plane).
+
+    This is the stress-free state of the cytoskeleton inferred from single-cell experiments by Amoudruz et al.
+    (2023: reduced volume ≈ 0.95), as opposed to the seed's assumption that the biconcave shape itself is
+    stress-free.  Returns (vertices, aspect ratio q = c/a of the spheroid)."""
+    u = mesh.info.get("sphere_points")
+    if u is None:
+        raise MeshError("oblate_reference needs a mesh from cell_mesh (its unit-sphere points)")
+    try:
+        v = float(reduced_volume_target)
+    except (TypeError, ValueError):
+        raise MeshError(f"stress-free reduced volume must be a number, got {reduced_volume_target!r}") from None
+    faces = mesh.faces
+
+    def shape(q):
+        return np.column_stack([u[:, 0], u[:, 1], q * u[:, 2]])
+
+    def rv(q):
+        Y = shape(q)
+        return reduced_volume(area(Y, faces), volume(Y, faces))
+
+    qmin = 0.02
+    vmin, vmax = rv(qmin), rv(1.0)
+    if not (vmin < v <= vmax):
+        raise MeshError(f"stress-free reduced volume {v} is out of reach of an oblate spheroid with this mesh: "
+                        f"choose a value in ({vmin:.4g}, {vmax:.6g}] (1 would be a perfect sphere)")
+    if v == vmax:
+        q = 1.0
+    else:
+        from scipy.optimize import brentq
+        q = brentq(lambda t: rv(t) - v, qmin, 1.0, xtol=1e-14, rtol=4 * np.finfo(float).eps, maxiter=200)
+    Y = shape(q)
+    target = area(mesh.vertices, faces)
+    Y = Y * math.sqrt(target / area(Y, faces))
+    Y = Y * math.sqrt(target / area(Y, faces))
+    check_mesh(Y, faces)
+    return Y, q
 
 
 _EF_AREA = None

@@ -206,3 +206,56 @@ print "MEANEDGE $(v_lbar:%.10f)"
     line = [ln for ln in r.stdout.splitlines() if ln.startswith("MEANEDGE")][0]
     assert abs(float(line.split()[1]) - meta["edge_length_mean"]) < 1e-8
     assert "1494 bonds" in r.stdout or "1494" in r.stdout
+
+
+# ---- stress-free reference (--stress-free-v) ------------------------------------------------------------------
+def test_oblate_reference_geometry():
+    m = M.cell_mesh("rbc", 500)
+    for v in (0.8, 0.95, 0.99):
+        Y, q = M.oblate_reference(m, v)
+        assert Y.shape == m.vertices.shape and 0 < q < 1
+        assert abs(M.area(Y, m.faces) - M.area(m.vertices, m.faces)) < 1e-9
+        assert abs(M.reduced_volume(M.area(Y, m.faces), M.volume(Y, m.faces)) - v) < 1e-9
+        # an oblate spheroid about z: x^2 + y^2 over a^2 plus z^2 over c^2 is 1 at every vertex
+        a = math.sqrt(np.max(Y[:, 0] ** 2 + Y[:, 1] ** 2 + (Y[:, 2] / q) ** 2))
+        r = (Y[:, 0] ** 2 + Y[:, 1] ** 2) / a ** 2 + (Y[:, 2] / (q * a)) ** 2
+        assert np.max(np.abs(r - 1.0)) < 1e-9
+        M.check_mesh(Y, m.faces)
+    # the same material points: a vertex keeps its azimuth and its side (z sign) in the reference
+    Y, _ = M.oblate_reference(m, 0.95)
+    X = m.vertices
+    assert np.allclose(np.arctan2(Y[:, 1], Y[:, 0]), np.arctan2(X[:, 1], X[:, 0]), atol=1e-12)
+    assert np.all(np.sign(Y[:, 2]) == np.sign(X[:, 2]))
+
+
+@pytest.mark.parametrize("v,needle", [(1.5, "out of reach"), (0.0, "out of reach"), ("x", "must be a number")])
+def test_oblate_reference_bad_values(v, needle):
+    m = M.cell_mesh("rbc", 162)
+    with pytest.raises(M.MeshError, match=needle):
+        M.oblate_reference(m, v)
+
+
+def test_stress_free_reference_template_matches_committed(tmp_path):
+    r = run_cli("template", "--shape", "rbc", "--nv", "500", "--stress-free-v", "0.95", "-o",
+                str(tmp_path / "rbc_500_sf95.mol"))
+    assert r.returncode == 0, r.stderr
+    for ext in (".mol", ".coeffs", ".faces", ".json"):
+        assert _read(tmp_path / ("rbc_500_sf95" + ext)) == _read(os.path.join(POT, "rbc_500_sf95" + ext)), ext
+    # coordinates and topology are those of rbc_500; rest lengths and face areas are the spheroid's
+    a, b = T.read_molecule(os.path.join(POT, "rbc_500.mol")), T.read_molecule(os.path.join(POT, "rbc_500_sf95.mol"))
+    for k in a:
+        assert np.array_equal(a[k], b[k]), k
+    _, meta, coeffs, faces = _load("rbc_500_sf95")
+    ref = meta["stress_free_reference"]
+    assert ref["shape"] == "oblate" and ref["reduced_volume"] == 0.95
+    assert abs(M.reduced_volume(ref["area"], ref["volume"]) - 0.95) < 1e-8
+    Y, _ = M.oblate_reference(M.cell_mesh("rbc", 500), 0.95)
+    l0 = M.edge_lengths(Y, a["bonds"][:, 2:4] - 1)
+    assert np.allclose([float(c[4]) for c in coeffs], l0, rtol=1e-9, atol=0)
+    a0 = M.face_areas(Y, a["angles"][:, 2:5] - 1)
+    assert np.allclose([float(f[4]) for f in faces], a0, rtol=1e-9, atol=0)
+    assert abs(sum(a0) - 133.0) < 1e-9
+    assert abs(meta["edge_length_mean"] - float(np.mean(l0))) < 1e-9
+    self_ref = json.load(open(os.path.join(POT, "rbc_500.json")))["stress_free_reference"]
+    assert self_ref == {"shape": "self"}
+

@@ -159,9 +159,10 @@ def test_membrane_viscosity(l0):
 
 
 def test_include_files_match_committed(tmp_path):
-    for extra, name in (([], "rbc_params.in"), (["--rigid"], "rbc_params_rigid.in")):
+    for extra, name, tpl in (([], "rbc_params.in", "rbc_500"), (["--rigid"], "rbc_params_rigid.in", "rbc_500"),
+                             ([], "rbc_params_sf95.in", "rbc_500_sf95")):
         out = tmp_path / name
-        r = run_cli("units", "--template", "potentials/rbc_500.json", *extra, "--quiet", "-o", str(out), cwd=ROOT)
+        r = run_cli("units", "--template", f"potentials/{tpl}.json", *extra, "--quiet", "-o", str(out), cwd=ROOT)
         assert r.returncode == 0, r.stderr
         with open(os.path.join(POT, name)) as fh:
             committed = fh.read()
