@@ -13,11 +13,10 @@
    (rbc_cells.h).  Two passes over the faces (each face visited once over
    all ranks): the per-cell area and volume (keeping each face's unit
    normal and area), one MPI_Allreduce, then the forces with the per-cell
-   coefficients dU/dA, dU/dV, written straight into the force array (no
-   per-atom work array with newton on).  Newton
-   on: the forces of ghost atoms go into atom->f before LAMMPS's reverse
-   communication (pre_reverse); newton off: the fix reverse-communicates
-   them.  Virial: sum over the faces of y_i (x) f_i, the area forces of
+   coefficients dU/dA, dU/dV.  Newton on: the forces, those of ghost atoms
+   included, go straight into atom->f before LAMMPS's reverse
+   communication (pre_reverse); newton off: into a per-atom array that the
+   fix reverse-communicates itself.  Virial: sum over the faces of y_i (x) f_i, the area forces of
    each face with its own positions (they sum to zero per face), the
    volume forces in the cell frame; the exact W = sum r f of the cell
    since the forces of a closed cell sum to zero.
