@@ -377,12 +377,11 @@ void tally(double *w, const double *y, const double *f, double s = 1.0)
   w[5] += s * y[1] * f[2];
 }
 
-// pass 1: per face the area vector N = (x2 - x1) x (x3 - x1) = 2 A_f n_f from the positions of the
-// face's own angle-list entry, area A_f = |N|/2 and volume V_f = y1 . N / 6 with y1 in the cell frame;
+// pass 1, in the cell frame: per face the area vector N = (y2 - y1) x (y3 - y1) = 2 A_f n_f, area
+// A_f = |N|/2 and volume V_f = y1 . N / 6;
 // the unit normal and the area are kept for pass 2; for the virial also sum_f (y1 + y2 + y3) (x) N_f / 6
 // per cell
 struct AreaVolumeVisitor {
-  double **x;
   double *av;       // per cell: area, volume (this rank's faces)
   double *wv;       // per cell: 6 virial components of the volume gradient, if virial
   double *face;     // per visited face: n_f, A_f
@@ -394,15 +393,14 @@ struct AreaVolumeVisitor {
                   const double *y3)
   {
     double N[3];
-    const double twoA = RBCGeom::triangle_normal(x[i1], x[i2], x[i3], N);
+    const double twoA = RBCGeom::triangle_normal(y1, y2, y3, N);
     double *fc = face + 4 * nface++;
-    if (!(twoA > 0.0)) {
+    if (!(twoA > 0.0)) {    // reported before pass 2, which never reads this record
       if (bad < 0) {
         bad = i1;
         bad2 = i2;
         bad3 = i3;
       }
-      fc[0] = fc[1] = fc[2] = fc[3] = 0.0;
       return;
     }
     const double inv = 1.0 / twoA;
@@ -439,6 +437,20 @@ struct ForceVisitor {
   double elocal;
   double w[6];    // virial of the area forces
 
+  // vertex at xv, edge opposite it from xa to xb: F = -h n x (xb - xa) - vn (written out per vertex,
+  // not as a loop over the three: measured faster)
+  void vertex(double *fi, const double *xv, const double *xb, const double *xa, const double *n, double h,
+              const double *vn)
+  {
+    double e[3], g[3];
+    RBCGeom::sub(xb, xa, e);
+    RBCGeom::cross(n, e, g);
+    fi[0] -= h * g[0] + vn[0];
+    fi[1] -= h * g[1] + vn[1];
+    fi[2] -= h * g[2] + vn[2];
+    if (virial) tally(w, xv, g, -h);
+  }
+
   void operator()(int cell, int i1, int i2, int i3, int type, const double *x1, const double *x2,
                   const double *x3)
   {
@@ -454,28 +466,9 @@ struct ForceVisitor {
     // F_v = -ca/2 n x e_v - cv N/6 = -(ca/2) n x e_v - (cv A/3) n, e_v the edge opposite v
     const double h = 0.5 * ca, cvn = dUdV[cell] * af * (1.0 / 3.0);
     const double vn[3] = {cvn * n[0], cvn * n[1], cvn * n[2]};
-    double e[3], g[3];
-    double *fi = f[i1];
-    RBCGeom::sub(x3, x2, e);
-    RBCGeom::cross(n, e, g);
-    fi[0] -= h * g[0] + vn[0];
-    fi[1] -= h * g[1] + vn[1];
-    fi[2] -= h * g[2] + vn[2];
-    if (virial) tally(w, x1, g, -h);
-    fi = f[i2];
-    RBCGeom::sub(x1, x3, e);
-    RBCGeom::cross(n, e, g);
-    fi[0] -= h * g[0] + vn[0];
-    fi[1] -= h * g[1] + vn[1];
-    fi[2] -= h * g[2] + vn[2];
-    if (virial) tally(w, x2, g, -h);
-    fi = f[i3];
-    RBCGeom::sub(x2, x1, e);
-    RBCGeom::cross(n, e, g);
-    fi[0] -= h * g[0] + vn[0];
-    fi[1] -= h * g[1] + vn[1];
-    fi[2] -= h * g[2] + vn[2];
-    if (virial) tally(w, x3, g, -h);
+    vertex(f[i1], x1, x3, x2, n, h, vn);
+    vertex(f[i2], x2, x1, x3, n, h, vn);
+    vertex(f[i3], x3, x2, x1, n, h, vn);
   }
 };
 }    // namespace
@@ -502,7 +495,7 @@ void FixRBCAreaVolume::compute_forces(int vflag, bool add_to_f)
 
   const size_t nentries = neighbor->nanglelist;    // at least the faces visited on this rank
   if (facebuf.size() < 4 * nentries) facebuf.resize(4 * nentries);
-  AreaVolumeVisitor av{atom->x, avbuf.data(), wv.data(), facebuf.data(), vir, 0, -1, -1, -1};
+  AreaVolumeVisitor av{avbuf.data(), wv.data(), facebuf.data(), vir, 0, -1, -1, -1};
   cells->for_each_face(av);
   if (av.bad >= 0)
     error->one(FLERR, "Fix rbc/areavolume: face {} {} {} has zero area at step {}", atom->tag[av.bad],

@@ -304,23 +304,9 @@ struct FaceCollect {
 
 void FixRBCJulicher::collect_faces()
 {
-  double **x = atom->x;
-  const int *mask = atom->mask;
-  const tagint *molecule = atom->molecule;
-  int **anglelist = neighbor->anglelist;
-  const int n = neighbor->nanglelist;
-  const int nlocal = atom->nlocal;
-
   faces.clear();
   FaceCollect visit{faces, vflag_global, {-1, -1, -1}};
-  for (int m = 0; m < n; m++) {
-    const int *a = anglelist[m];
-    if (!(mask[a[0]] & groupbit)) continue;
-    if (a[1] >= nlocal) continue;    // newton off: the entry whose 2nd atom is the owned copy
-    const int cell = cells->cell_of(molecule[a[0]]);
-    if (cell < 0) continue;
-    visit(cell, a[0], a[1], a[2], a[3], x[a[0]], x[a[1]], x[a[2]]);
-  }
+  cells->for_each_face_local(visit);
   if (visit.bad[0] >= 0)
     error->one(FLERR, "Fix rbc/julicher: face {} {} {} has zero area at step {}", atom->tag[visit.bad[0]],
                atom->tag[visit.bad[1]], atom->tag[visit.bad[2]], update->ntimestep);

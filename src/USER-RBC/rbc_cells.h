@@ -88,21 +88,12 @@ class RBCCells : protected Pointers {
   // error->all on every rank with the message of the lowest rank that has one (collective)
   void error_all_if(bool mine, const std::string &msg);
 
-  // unwrapped position of local atom i (its image flags); Domain::unmap, inlined for orthogonal boxes
-  void unwrap(int i, double *xu) const
-  {
-    if (domain->triclinic) {
-      domain->unmap(atom->x[i], atom->image[i], xu);
-      return;
-    }
-    const double *xi = atom->x[i];
-    const imageint im = atom->image[i];
-    xu[0] = xi[0] + domain->xprd * (double) ((int) (im & IMGMASK) - IMGMAX);
-    xu[1] = xi[1] + domain->yprd * (double) ((int) (im >> IMGBITS & IMGMASK) - IMGMAX);
-    xu[2] = xi[2] + domain->zprd * (double) ((int) (im >> IMG2BITS) - IMGMAX);
-  }
+  // unwrapped position of local atom i (its image flags)
+  void unwrap(int i, double *xu) const { domain->unmap(atom->x[i], atom->image[i], xu); }
 
-  template <class Visitor> void for_each_face(Visitor &visit)
+  // every face once over all ranks, with the positions of its angle-list entry itself (closest
+  // images of each other, not the cell frame): for what depends on the edge vectors of one face only
+  template <class Visitor> void for_each_face_local(Visitor &&visit)
   {
     double **x = atom->x;
     const int *mask = atom->mask;
@@ -110,7 +101,6 @@ class RBCCells : protected Pointers {
     int **anglelist = neighbor->anglelist;
     const int nanglelist = neighbor->nanglelist;
     const int nlocal = atom->nlocal;
-    double u2[3], y1[3], y2[3], y3[3];
 
     for (int n = 0; n < nanglelist; n++) {
       const int i1 = anglelist[n][0], i2 = anglelist[n][1], i3 = anglelist[n][2];
@@ -118,38 +108,27 @@ class RBCCells : protected Pointers {
       if (!(mask[i2] & groupbit)) continue;
       const int cell = cell_of(molecule[i2]);
       if (cell < 0) continue;
-      // the three atoms of an angle-list entry are closest images of each other (LAMMPS builds the
-      // list with Domain::closest_image), so the edge vectors need no minimum-image correction
+      visit(cell, i1, i2, i3, anglelist[n][3], x[i1], x[i2], x[i3]);
+    }
+  }
+
+  // the same faces in the cell frame: the owned 2nd atom unwrapped relative to the cell's
+  // reference point, the other two by the edge vectors of the entry (LAMMPS builds the angle list
+  // with Domain::closest_image, so the edges need no minimum-image correction)
+  template <class Visitor> void for_each_face(Visitor &&visit)
+  {
+    double u2[3], y1[3], y2[3], y3[3];
+    for_each_face_local([&](int cell, int i1, int i2, int i3, int type, const double *x1, const double *x2,
+                            const double *x3) {
       unwrap(i2, u2);
       const double *r = &ref[3 * cell];
       for (int k = 0; k < 3; k++) {
         y2[k] = u2[k] - r[k];
-        y1[k] = y2[k] + (x[i1][k] - x[i2][k]);
-        y3[k] = y2[k] + (x[i3][k] - x[i2][k]);
+        y1[k] = y2[k] + (x1[k] - x2[k]);
+        y3[k] = y2[k] + (x3[k] - x2[k]);
       }
-      visit(cell, i1, i2, i3, anglelist[n][3], y1, y2, y3);
-    }
-  }
-
-  // the same faces with the positions of the angle-list entry itself (closest images of each
-  // other, not the cell frame): for what depends on the edge vectors of one face only
-  template <class Visitor> void for_each_face_local(Visitor &visit)
-  {
-    double **x = atom->x;
-    const int *mask = atom->mask;
-    const tagint *molecule = atom->molecule;
-    int **anglelist = neighbor->anglelist;
-    const int nanglelist = neighbor->nanglelist;
-    const int nlocal = atom->nlocal;
-
-    for (int n = 0; n < nanglelist; n++) {
-      const int i1 = anglelist[n][0], i2 = anglelist[n][1], i3 = anglelist[n][2];
-      if (i2 >= nlocal) continue;
-      if (!(mask[i2] & groupbit)) continue;
-      const int cell = cell_of(molecule[i2]);
-      if (cell < 0) continue;
-      visit(cell, i1, i2, i3, anglelist[n][3], x[i1], x[i2], x[i3]);
-    }
+      visit(cell, i1, i2, i3, type, y1, y2, y3);
+    });
   }
 
  protected:

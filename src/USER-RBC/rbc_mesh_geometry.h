@@ -80,13 +80,11 @@ namespace RBCGeom {
   }
 
   // area A and dA/dx_i = (1/2) n x (x_k - x_j) for (i, j, k) cyclic;
-  // returns A, or 0 without touching g* when the triangle is degenerate;
-  // Nout (optional) receives the area vector N = 2 A n
+  // returns A, or 0 without touching g* when the triangle is degenerate
   inline double triangle_area_gradient(const double *x1, const double *x2, const double *x3, double *g1,
-                                       double *g2, double *g3, double *Nout = nullptr)
+                                       double *g2, double *g3)
   {
-    double Nbuf[3], e[3];
-    double *N = Nout ? Nout : Nbuf;
+    double N[3], e[3];
     const double twoA = triangle_normal(x1, x2, x3, N);
     if (!(twoA > 0.0)) return 0.0;
     double n[3];
