@@ -158,8 +158,8 @@ def probe(deck, vars_, procs=1, cwd=None):
 
 
 def bench_membrane(a):
-    steps = 100 if a.quick else 500
-    reps = a.reps or (2 if a.quick else 3)
+    steps = 200 if a.quick else 500
+    reps = a.reps or 3
     rc, text = run_cmd([sys.executable, os.path.join(HERE, "membrane", "run_bench.py"), "--lmp", a.lmp,
                         "--steps", str(steps), "--repeat", str(reps)])
     if rc != 0:
@@ -192,6 +192,9 @@ def bench_membrane(a):
                                      "wall": table["rbc"]["loop"] / table["stock"]["loop"], "target": "<= 1.2"}}
     if rr and rr.group(4):
         ratios["rbc/stock membrane"]["bond_section_only"] = float(rr.group(4))
+    pr = re.search(r"paired ratio rbc/stock \(median over repetitions\): cpu ([0-9.]+)", text)
+    if pr:
+        ratios["rbc/stock membrane"]["paired_cpu_median"] = float(pr.group(1))
     return {"name": "membrane", "what": "64 RBC membranes (32 000 vertices), no fluid, 1 rank",
             "command": f"bench/membrane/run_bench.py --lmp {a.lmp} --steps {steps} --repeat {reps}",
             "rows": rows, "ratios": ratios}

@@ -6,7 +6,8 @@ usage: run_bench.py --lmp LMP [--np 1] [--steps 2000] [--repeat 3] [--models rbc
 Runs in.membrane with "-var model rbc" and "-var model stock" alternately (rbc, stock, rbc, stock, ...)
 with the same binary, so slow phases of a shared machine hit both models alike, and reports for each
 model the best and median loop time and the per-section times (Bond = bonds + angles + dihedrals,
-Modify = fixes, Comm) of the LAMMPS timing breakdown, plus the ratios rbc/stock.
+Modify = fixes, Comm) of the LAMMPS timing breakdown, plus the ratios rbc/stock: of the best times, of
+the medians, and the paired ratio (each rbc run against the stock run right after it; the median).
 """
 import argparse
 import os
@@ -85,8 +86,11 @@ def main():
     med = statistics.median([r["loop"] for r in res["rbc"]]) / statistics.median([r["loop"] for r in res["stock"]])
     bond_ratio = best["rbc"]["sections"].get("Bond", 0) / max(best["stock"]["sections"].get("Bond", 1e-30), 1e-30)
     cpu_ratio = min(r["cpu"] for r in res["rbc"]) / min(r["cpu"] for r in res["stock"])
+    # each rbc run against the stock run right after it, so that both saw the same state of a shared machine
+    paired = statistics.median(r["cpu"] / s["cpu"] for r, s in zip(res["rbc"], res["stock"]))
     print(f"\ntime ratio rbc/stock: {ratio:.2f} (best wall), {med:.2f} (median wall), {cpu_ratio:.2f} (best CPU); "
           f"bonded styles alone (Bond section): {bond_ratio:.2f}; target <= 1.2")
+    print(f"paired ratio rbc/stock (median over repetitions): cpu {paired:.2f}")
     if "julicher" in models:
         print(f"julicher/stock: {best['julicher']['loop'] / best['stock']['loop']:.2f} (best); "
               f"julicher/rbc: {best['julicher']['loop'] / best['rbc']['loop']:.2f}")
