@@ -119,8 +119,8 @@ TEST(Stretching, DISABLED_TransverseDiameterAt68pNInsideMillsBand)
   EXPECT_LE(rows[1][2], b.dt_hi) << "D_T at 68 pN " << rows[1][2] << " um, Mills band " << b.dt_lo << "-" << b.dt_hi;
 }
 
-// The metastable folded branch (examples/stretching/README.md, last section): with the oblate stress-free
-// set at the paper's moduli, the cell seeded at 16 pN with a soft edge coefficient (deck option prefold_kb)
+// The metastable folded branch (examples/stretching/README.md, "A second, folded branch at the paper's
+// moduli"): with the oblate stress-free set at the paper's moduli, the cell seeded at 16 pN with a soft edge coefficient (deck option prefold_kb)
 // and then relaxed with the paper's kb stays folded up to 68 pN; there D_T lies inside the Mills band and
 // well below the flat branch's.
 TEST(Stretching, FoldedBranchOfTheOblateStressFreeSet)
