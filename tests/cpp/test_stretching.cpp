@@ -120,9 +120,9 @@ TEST(Stretching, DISABLED_TransverseDiameterAt68pNInsideMillsBand)
 }
 
 // The metastable folded branch (examples/stretching/README.md, "A second, folded branch at the paper's
-// moduli"): with the oblate stress-free set at the paper's moduli, the cell seeded at 16 pN with a soft edge coefficient (deck option prefold_kb)
-// and then relaxed with the paper's kb stays folded up to 68 pN; there D_T lies inside the Mills band and
-// well below the flat branch's.
+// moduli"): with the oblate stress-free set at the paper's moduli, the cell seeded at 16 pN with a soft
+// edge coefficient (deck option prefold_kb) and then relaxed with the paper's kb stays folded up to 68 pN;
+// there D_T lies inside the Mills band and well below the flat branch's.
 TEST(Stretching, FoldedBranchOfTheOblateStressFreeSet)
 {
   auto run = [](const std::string &name, const std::string &prefold) {
