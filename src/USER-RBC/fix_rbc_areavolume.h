@@ -83,7 +83,6 @@ class FixRBCAreaVolume : public Fix {
   std::vector<double> avbuf, avsum, wv, dUdA, dUdV;    // per-cell work arrays
   std::vector<double> facebuf;    // per face of this rank: unit normal and area (pass 1 -> pass 2)
 
-
   void compute_forces(int vflag, bool add_to_f);
   void setup_checks();
 

@@ -200,19 +200,14 @@ void FixRBCJulicher::collect_edges()
 {
   double **x = atom->x;
   const tagint *tag = atom->tag;
-  const tagint *molecule = atom->molecule;
-  const int *mask = atom->mask;
   int **dihedrallist = neighbor->dihedrallist;
   const int n = neighbor->ndihedrallist;
-  const int nlocal = atom->nlocal;
 
   edges.clear();
   int bad = -1;
   for (int m = 0; m < n; m++) {
     const int *d = dihedrallist[m];
-    if (!(mask[d[1]] & groupbit)) continue;
-    if (d[1] >= nlocal) continue;    // newton off: the entry whose 2nd atom is the owned copy
-    const int cell = cells->cell_of(molecule[d[1]]);
+    const int cell = cells->cell_of_entry(d[1]);
     if (cell < 0) continue;
     EdgeTerm t;
     t.cell = cell;
@@ -353,7 +348,6 @@ void FixRBCJulicher::check_edges()
   const int *mask = atom->mask;
   int **dihedrallist = neighbor->dihedrallist;
   const int n = neighbor->ndihedrallist;
-  const int nlocal = atom->nlocal;
 
   // 1. dihedrals entirely in the group and in one molecule
   std::string msg;
@@ -382,8 +376,7 @@ void FixRBCJulicher::check_edges()
   cells->for_each_face(frec);
   for (int m = 0; m < n; m++) {
     const int *d = dihedrallist[m];
-    if (!(mask[d[1]] & groupbit)) continue;
-    if (d[1] >= nlocal) continue;    // newton off: the entry whose 2nd atom is the owned copy
+    if (!cells->handles(d[1])) continue;
     rec.add(tag[d[1]], tag[d[2]], 1, molecule[d[1]], tag[d[1]], tag[d[0]], tag[d[3]]);
   }
 

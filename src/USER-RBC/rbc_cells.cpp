@@ -33,20 +33,14 @@ RBCCells::RBCCells(LAMMPS *_lmp, const std::string &_style, int _groupbit) :
 
 void RBCCells::build_facelist()
 {
-  const int *mask = atom->mask;
-  const tagint *molecule = atom->molecule;
   int **anglelist = neighbor->anglelist;
   const int nanglelist = neighbor->nanglelist;
-  const int nlocal = atom->nlocal;
 
   facelist.clear();
   for (int n = 0; n < nanglelist; n++) {
-    const int i1 = anglelist[n][0], i2 = anglelist[n][1], i3 = anglelist[n][2];
-    if (i2 >= nlocal) continue;    // newton off: the entry whose 2nd atom is the owned copy
-    if (!(mask[i2] & groupbit)) continue;
-    const int cell = cell_of(molecule[i2]);
-    if (cell < 0) continue;
-    facelist.push_back({i1, i2, i3, cell, anglelist[n][3]});
+    const int *a = anglelist[n];
+    const int cell = cell_of_entry(a[1]);
+    if (cell >= 0) facelist.push_back({a[0], a[1], a[2], cell, a[3]});
   }
   facelist_build = neighbor->ncalls;
 }

@@ -5,7 +5,7 @@
    RBCCells: the cells of a group (one cell = one molecule ID) and the
    per-cell reductions over their faces (faces = the angles of the
    molecule, counter-clockwise seen from outside), shared by
-   fix rbc/areavolume and compute rbc/cell.
+   fix rbc/areavolume, fix rbc/julicher and compute rbc/cell.
 
    Parallel and periodic exactness:
    - every face is visited exactly once over all ranks: the angle-list
@@ -84,6 +84,13 @@ class RBCCells : protected Pointers {
 
   // error->all on every rank with the message of the lowest rank that has one (collective)
   void error_all_if(bool mine, const std::string &msg);
+
+  // whether this rank handles a bonded-list entry (angle or dihedral) whose 2nd atom is i2: i2 owned
+  // (newton off: LAMMPS lists the entry on every rank that holds one of its atoms, and the owned copy
+  // of the 2nd atom picks one of them) and in the group
+  bool handles(int i2) const { return i2 < atom->nlocal && (atom->mask[i2] & groupbit); }
+  // the cell of such an entry, -1 if this rank does not handle it or i2 is in no cell
+  int cell_of_entry(int i2) const { return handles(i2) ? cell_of(atom->molecule[i2]) : -1; }
 
   // unwrapped position of local atom i (its image flags)
   void unwrap(int i, double *xu) const { domain->unmap(atom->x[i], atom->image[i], xu); }
