@@ -34,7 +34,7 @@ from dataclasses import dataclass, field, asdict
 
 import numpy as np
 
-from .argtypes import float_list, nonempty_str, nonneg_float, nonneg_int, open_fraction, positive_float, positive_int
+from .argtypes import json_clean, float_list, nonempty_str, nonneg_float, nonneg_int, open_fraction, positive_float, positive_int
 
 __all__ = ["REQUIRED_STYLES", "DECK", "available_styles", "missing_styles", "deck_defaults", "case_vars",
            "vars_text", "read_numbers", "Case", "paper_cases",
@@ -251,7 +251,7 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
                  "nrelax": int(o["nrelax"]), "vars": v, "deck": o, "deck_file": os.path.relpath(DECK, ROOT),
                  "builder": {k: x for k, x in susp.info.items() if k != "overlap_check"}})
     with open(cj, "w") as fh:
-        json.dump(info, fh, indent=1, sort_keys=True, default=S._json_default)
+        json.dump(json_clean(info), fh, indent=1, sort_keys=True, default=S._json_default, allow_nan=False)
     return info
 
 
@@ -362,7 +362,7 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
         case.update({"numbers": numbers, "f_rbc": numbers.get("f_rbc", 0.0), "f_fl": numbers.get("f_fl", 0.0),
                      "eta": numbers.get("eta", case.get("eta", 1.0))})
         with open(os.path.join(case_dir, "case.json"), "w") as fh:
-            json.dump(case, fh, indent=1, sort_keys=True)
+            json.dump(json_clean(case), fh, indent=1, sort_keys=True, allow_nan=False)
     if ok:
         with open(done, "w") as fh:
             fh.write(time.strftime("%Y-%m-%d %H:%M:%S\n"))

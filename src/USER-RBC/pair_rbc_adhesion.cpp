@@ -155,6 +155,7 @@ void PairRBCAdhesion::compute(int eflag, int vflag)
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
+  RBCArgs::forces_finite(FLERR, lmp, "Pair rbc/adhesion");
 }
 
 /* ---------------------------------------------------------------------- */

@@ -89,6 +89,7 @@ void PairRBCCoupling::compute(int eflag, int vflag)
     if (force->newton_pair) eval<1, 0>(); else eval<0, 0>();
   }
   if (vflag_fdotr) virial_fdotr_compute();
+  RBCArgs::forces_finite(FLERR, lmp, "Pair rbc/coupling");
 }
 
 template <int NEWTON_PAIR, int EVFLAG> void PairRBCCoupling::eval()

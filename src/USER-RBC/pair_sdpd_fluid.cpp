@@ -134,6 +134,10 @@ static const double CONSERVATIVE_RATE = 0.293;
 static const double KINETIC_FRACTION_MAX = 0.4;
 // the resolution the constants are calibrated at: n h^3 of n = 3, h = 1.5
 static const double CALIBRATED_NH3 = 3.0 * 1.5 * 1.5 * 1.5;
+// fewest neighbours inside h, on average, for which the run goes on without a warning: the decks' fluid
+// (n = 3, h = 1.5) has 4/3 pi n h^3 = 42; with fewer than 20 the Lucy-kernel density sum is under-resolved
+// (and with h below the particle spacing, about 0, the run blows up within steps)
+static const double NEIGH_MIN = 20.0;
 
 /* ---------------------------------------------------------------------- */
 
@@ -142,7 +146,7 @@ PairSDPDFluid::PairSDPDFluid(LAMMPS *_lmp) :
     zeta(nullptr), cut(nullptr), eta_d(nullptr), coefW(nullptr), coefF(nullptr), sqcoefF(nullptr), hinv(nullptr),
     fric_a(nullptr), fric_b(nullptr), noise_a(nullptr), noise_b(nullptr), eos_set(nullptr),
     p0(nullptr), d0(nullptr), alpha(nullptr), bgp(nullptr), alpha_int(nullptr), nmax(0),
-    dens(nullptr), pdat(nullptr), comm_stage(0)
+    dens(nullptr), pdat(nullptr), comm_stage(0), neigh_check(0)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -415,6 +419,7 @@ void PairSDPDFluid::init_style()
                "nve/sphere)",
                style_name);
   RBCCompat::request_neighbors(neighbor, this, instance_me, false);
+  neigh_check = 1;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -425,6 +430,7 @@ double PairSDPDFluid::init_one(int i, int j)
     error->all(FLERR, "Pair {} coefficients for type pair {} {} are not set (no mixing: give 'pair_coeff {} {} ...')",
                style_name, i, j, i, j);
   const double h = cut[i][j];
+  RBCArgs::cutoff_fits_box(FLERR, lmp, std::string("Pair ") + style_name, i, j, h);
   double ed = eta[i][j];
   if (visc_total && eos_set[i] && eos_set[j] && eta[i][j] > 0.0) {
     const ViscosityModel vm = viscosity_model(i, j);
@@ -843,6 +849,7 @@ void PairSDPDFluid::compute(int eflag, int vflag)
     density_pass<1>();
   else
     density_pass<0>();
+  if (neigh_check) check_neighbours();
 
   const int newton = force->newton_pair ? 1 : 0;
   const int ev = evflag ? 1 : 0;
@@ -859,6 +866,37 @@ void PairSDPDFluid::compute(int eflag, int vflag)
   }
 
   if (vflag_fdotr) virial_fdotr_compute();
+  RBCArgs::forces_finite(FLERR, lmp, std::string("Pair ") + style_name);
+}
+
+/* ----------------------------------------------------------------------
+   at the first compute of a run (its setup): the mean number of neighbours
+   inside the kernel cutoff, measured on the pairs of the density pass
+   (each pair counts for both atoms: once per rank that lists it with a
+   ghost and newton off, twice otherwise); a warning below NEIGH_MIN
+------------------------------------------------------------------------- */
+
+void PairSDPDFluid::check_neighbours()
+{
+  neigh_check = 0;
+  const int nlocal = atom->nlocal;
+  const int npair = pair_first.empty() ? 0 : pair_first[list->inum];
+  const int *pj = pair_j.data();
+  double cnt[2] = {0.0, (double) list->inum}, all[2];
+  for (int k = 0; k < npair; k++) cnt[0] += (force->newton_pair || pj[k] < nlocal) ? 2.0 : 1.0;
+  MPI_Allreduce(cnt, all, 2, MPI_DOUBLE, MPI_SUM, world);
+  if (all[1] <= 0.0) return;
+  const double mean = all[0] / all[1];
+  double hmax = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j]) hmax = std::max(hmax, cut[i][j]);
+  if (comm->me == 0 && mean < NEIGH_MIN)
+    error->warning(FLERR,
+                   "Pair {}: on average {:.3g} neighbours lie inside the kernel cutoff h (largest h = {}), fewer "
+                   "than {:g}: the SDPD density sum is under-resolved (the decks' fluid, n = 3 and h = 1.5, has "
+                   "42); raise h or the number density",
+                   style_name, mean, hmax, NEIGH_MIN);
 }
 
 /* ---------------------------------------------------------------------- */

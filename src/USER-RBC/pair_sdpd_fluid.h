@@ -109,6 +109,7 @@ class PairSDPDFluid : public Pair {
   int nmax;
   double *dens, *pdat;
   int comm_stage;    // what pack/unpack_forward_comm send
+  int neigh_check;   // 1 after init: the next compute (the run's setup) measures the neighbours inside h
 
   // pairs inside the kernel cutoff found by the density pass, reused by the
   // force pass (no second distance test): for list entry ii, pairs
@@ -124,6 +125,7 @@ class PairSDPDFluid : public Pair {
   double eos_power(int t, double d) const;
   template <int NEWTON> void density_pass();
   void derive(int i);    // pdat of atom i from dens[i]
+  void check_neighbours();    // warn when the mean number of neighbours inside h is below NEIGH_MIN
   template <int SPIN, int NEWTON, int EVFLAG> void force_pass();
 };
 

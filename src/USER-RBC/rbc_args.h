@@ -10,14 +10,22 @@
 
    Arguments are parsed identically on every rank, so the errors are
    collective (Error::all).
+
+   Also the runtime guard every USER-RBC pair style calls after its force
+   loop (forces_finite): a non-finite force stops the run naming the
+   style, the step and the atom.
 ------------------------------------------------------------------------- */
 
 #ifndef LMP_RBC_ARGS_H
 #define LMP_RBC_ARGS_H
 
+#include "atom.h"
+#include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "force.h"
 #include "lammps.h"
+#include "update.h"
 #include "lmptype.h"
 #include "utils.h"
 
@@ -123,6 +131,46 @@ namespace RBCArgs {
                       "{}: cutoff {} of type pair {} {} exceeds the box ({} x {} x {}): neighbour binning fails and "
                       "the cutoff spans several periodic images; use a cutoff smaller than the box",
                       style, cut, i, j, d->xprd, d->yprd, d->zprd);
+  }
+
+  // runtime guard, called by a pair style at the end of its compute(): a non-finite force on an owned atom
+  // (or, with newton on, on a ghost, before reverse communication adds it to its owner) stops the run with
+  // the style, the step and the atom.  Pair styles run first in a step, so the force array holds this
+  // style's forces (and those of earlier, already checked sub-styles of a hybrid) only.  One pass sums all
+  // components (NaN and inf propagate); only when the sum is not finite are the atoms searched.  Not
+  // collective: Error::one on the rank that holds the atom.
+  inline void forces_finite(const char *file, int line, LAMMPS *lmp, const std::string &style)
+  {
+    Atom *atom = lmp->atom;
+    double **f = atom->f;
+    const int n = atom->nlocal + (lmp->force->newton_pair ? atom->nghost : 0);
+    double s = 0.0;
+    for (int i = 0; i < n; i++) s += f[i][0] + f[i][1] + f[i][2];
+    if (std::isfinite(s)) return;
+    int i = 0;
+    while (i < n && std::isfinite(f[i][0]) && std::isfinite(f[i][1]) && std::isfinite(f[i][2])) i++;
+    if (i == n) return;    // a finite sum overflowed: every force is finite
+    // the cause: an atom (owned or ghost) with a non-finite position or velocity, if there is one
+    double **x = atom->x, **v = atom->v;
+    const int nall = atom->nlocal + atom->nghost;
+    const int nv = lmp->comm->ghost_velocity ? nall : atom->nlocal;    // ghost velocities only if communicated
+    std::string why;
+    for (int k = 0; k < nall && why.empty(); k++) {
+      if (!std::isfinite(x[k][0] + x[k][1] + x[k][2]))
+        why = fmt::format(": atom {} has a non-finite position ({} {} {}), i.e. it went bad at an earlier step; "
+                          "check that every coefficient is finite and in range, and the time step",
+                          atom->tag[k], x[k][0], x[k][1], x[k][2]);
+      else if (v && k < nv && !std::isfinite(v[k][0] + v[k][1] + v[k][2]))
+        why = fmt::format(": atom {} has a non-finite velocity ({} {} {}); check the velocity commands and "
+                          "variables, every coefficient, and the time step",
+                          atom->tag[k], v[k][0], v[k][1], v[k][2]);
+    }
+    if (why.empty())
+      why = fmt::format(" (position {} {} {}): check this style's coefficients, atoms on top of each other, and the "
+                        "time step",
+                        x[i][0], x[i][1], x[i][2]);
+    lmp->error->one(file, line, "{}: non-finite force ({} {} {}) on atom {} at step {}{}", style, f[i][0], f[i][1],
+                    f[i][2], atom->tag[i], lmp->update->ntimestep, why);
   }
 
 }    // namespace RBCArgs

@@ -14,6 +14,8 @@
 
 #include "rbc_testing.h"
 
+#include <fstream>
+#include <sstream>
 #include <string>
 
 using rbctest::Lammps;
@@ -184,6 +186,11 @@ const Case cases[] = {
   {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0 5\npair_coeff 2 2 1e400 0.0 1.5", "Pair sdpd/fluid: shear viscosity eta must be a finite number, got '1e400'"},
   {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0 5\npair_coeff 2 2 1.0 0.0 1e400", "Pair sdpd/fluid: kernel cutoff h must be a finite number, got '1e400'"},
   {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0 5\npair_coeff 2 2 1.0 0.0 1.5 eos 1e400 3 7 90", "Pair sdpd/fluid: eos p0 must be a finite number, got '1e400'"},
+  {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0 5\npair_coeff * * 2.0 0.0 20 eos 100 3 7 90\nrun 0 post no",
+   "Pair sdpd/fluid: cutoff 20 of type pair 1 1 exceeds the box \\(10 x 10 x 10\\)"},
+  // runtime guard (issue 19): a non-finite force names the style, the atom, the step and the cause
+  {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0 5\npair_coeff * * 2.0 0.0 1.5 eos 100 3 7 90\nvariable big atom 1e300*1e300\nset atom 170 vx v_big\nrun 0 post no",
+   "Pair sdpd/fluid: non-finite force .* on atom [0-9]+ at step 0: atom 170 has a non-finite velocity \\(inf 0 0\\)"},
   // ---- pair_style sdpd/spin
   {"pair sdpd/spin", MOLFF, "pair_style sdpd/spin 1.0 5\npair_coeff * * 1.0 0.0 1.5 eos 100 3 7 90\nrun 0", "Pair style sdpd/spin requires per-atom omega and torque"},
   {"pair sdpd/spin", SPHERE, "pair_style sdpd/spin 1.0 abc", "Pair style sdpd/spin: seed must be an integer in 1..4294967295, got 'abc'"},
@@ -210,6 +217,8 @@ const Case cases[] = {
   {"pair rbc/adhesion", MOLFF, "pair_style rbc/adhesion 1.2\npair_coeff 1 1 2.5 1e400", "Pair rbc/adhesion: sigma must be a finite number, got '1e400'"},
   {"pair rbc/adhesion", MOLFF, "pair_style rbc/adhesion 1e6\npair_coeff 1 1 2.5 0.6\npair_coeff 1 2 2.5 0.6\npair_coeff 2 2 2.5 0.6\nrun 0 post no",
    "Pair rbc/adhesion: cutoff .* of type pair 1 1 exceeds the box \\(10 x 10 x 10\\)"},
+  {"pair rbc/adhesion", MOLFF, "create_atoms 1 single 2 2 2\ncreate_atoms 1 single 2 2 2\nset atom 223 mol 2\nset atom 224 mol 3\npair_style rbc/adhesion 1.2\npair_coeff * * 2.5 0.6\nrun 0 post no",
+   "Pair rbc/adhesion: non-finite force .* on atom 22[34] at step 0 \\(position 2 2 2\\): check this style's coefficients, atoms on top of each other"},
   // ---- pair_style rbc/coupling
   {"pair rbc/coupling", MOLFF, "pair_style rbc/coupling 1.0", "Illegal pair_style rbc/coupling command: got 1 arguments, expected 2"},
   {"pair rbc/coupling", MOLFF, "pair_style rbc/coupling -1 5", "Pair style rbc/coupling: kBT must be >= 0, got -1"},
@@ -229,6 +238,8 @@ const Case cases[] = {
   {"pair rbc/coupling", MOLFF, "pair_style rbc/coupling 1.0 5\npair_coeff 1 2 noslip 1e300 1e-300 1e-300 1.0", "Pair rbc/coupling noslip: the friction gamma derived from eta, n, rho_m, rc, k is not finite"},
   {"pair rbc/coupling", MOLFF, "pair_style rbc/coupling 1.0 5\npair_coeff 1 1 3 1.0\npair_coeff 1 2 3 1e6\npair_coeff 2 2 3 1.0\nrun 0 post no",
    "Pair rbc/coupling: cutoff .* of type pair 1 2 exceeds the box \\(10 x 10 x 10\\)"},
+  {"pair rbc/coupling", MOLFF, "pair_style rbc/coupling 1.0 5\npair_coeff * * 3 1.2\nvariable big atom 1e300*1e300\nset atom 5 vz v_big\nrun 0 post no",
+   "Pair rbc/coupling: non-finite force .* on atom [0-9]+ at step 0: atom 5 has a non-finite velocity \\(0 0 inf\\)"},
   // ---- fix rbc/sediment
   {"fix rbc/sediment", MOLFF, "fix s memb rbc/sediment 0.05", "Illegal fix rbc/sediment command: too few arguments"},
   {"fix rbc/sediment", MOLFF, "fix s memb rbc/sediment -0.05 fluid fluid", "force F must be > 0"},
@@ -269,7 +280,66 @@ const Case cases[] = {
 };
 // clang-format on
 
+// set-ups that run but deserve a named warning (issue 19), and their controls (expected = false: the same
+// warning must not appear for the right input)
+struct Warning {
+  const char *style;
+  Base base;
+  const char *commands;
+  const char *regex;
+  bool expected;
+};
+
+// clang-format off
+const Warning warnings[] = {
+  {"dihedral rbc/bend", MOL, "bond_style zero\nbond_coeff *\npair_style zero 2.0\npair_coeff * *\ndihedral_style rbc/bend\ndihedral_coeff 1 80.0 12.4\nrun 0 post no",
+   "Dihedral rbc/bend: the system has no faces .* so the atom order of its 480 dihedrals cannot be checked", true},
+  {"dihedral rbc/bend", MOLFF, "run 0 post no", "Dihedral rbc/bend: the system has no faces", false},
+  {"pair sdpd/fluid", ATOMIC, "pair_style sdpd/fluid 1.0 5\npair_coeff * * 2.0 0.0 1.5 eos 100 3 7 90\nrun 0 post no",
+   "Pair sdpd/fluid: on average [0-9.]+ neighbours lie inside the kernel cutoff h \\(largest h = 1.5\\), fewer than 20", true},
+  {"pair sdpd/fluid", ATOMIC, "create_atoms 2 random 2920 99 NULL\npair_style sdpd/fluid 1.0 5\npair_coeff * * 2.0 0.0 1.5 eos 100 3 7 90\nrun 0 post no",
+   "neighbours lie inside the kernel cutoff", false},
+  {"pair sdpd/fluid", ATOMIC, "create_atoms 2 random 2920 99 NULL\npair_style sdpd/fluid 1.0 5\npair_coeff * * 3.0 0.0 2.0 eos 100 3 7 90\nrun 0 post no",
+   "Pair sdpd/fluid types 1 1: the total-viscosity model is calibrated at n h\\^3 = 10.12 \\(n = 3, h = 1.5\\); here n h\\^3 = 24", true},
+  {"pair sdpd/fluid", ATOMIC, "create_atoms 2 random 2920 99 NULL\npair_style sdpd/fluid 1.0 5\npair_coeff * * 2.0 0.0 1.5 eos 100 3 7 90\nrun 0 post no",
+   "the total-viscosity model is calibrated", false},
+  {"pair sdpd/spin", SPHERE, "pair_style sdpd/spin 1.0 5\npair_coeff 1 1 2.0 0.0 1.5 eos 100 3 7 90\nfix 1 all nve/sphere\nrun 0 post no",
+   "Pair sdpd/spin types 1 1: the total-viscosity model is calibrated with pair sdpd/fluid, not with the spin friction", true},
+};
+// clang-format on
+
+// the log (screen output, warnings included) of the base system plus commands
+std::string logged(Base b, const std::string &commands)
+{
+  const std::string path = rbctest::tmpdir() + "/bad_input_warning.log";
+  {
+    Lammps l;
+    l.cmd("log " + path);
+    l.script(base_script(b));
+    l.script(commands);
+    l.cmd("log none");
+  }
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 }    // namespace
+
+TEST(BadInput, QuestionableSetUpsWarn)
+{
+  RBC_SERIAL_ONLY();
+  for (const auto &w : warnings) {
+    SCOPED_TRACE(std::string(w.style) + ": " + w.commands);
+    const std::string text = logged(w.base, w.commands);
+    EXPECT_THAT(text, ::testing::HasSubstr("Loop time")) << "the run did not finish";
+    if (w.expected)
+      EXPECT_THAT(text, ::testing::ContainsRegex(std::string("WARNING: ") + w.regex));
+    else
+      EXPECT_THAT(text, ::testing::Not(::testing::ContainsRegex(w.regex)));
+  }
+}
 
 // every base system with every style set up correctly runs: the errors below come from the bad commands
 TEST(BadInput, BaseSystemsRunWhenTheInputIsRight)

@@ -88,13 +88,17 @@ def test_gel_pictures_permeability_and_analyse(rundir):
     assert k["k"] == pytest.approx((1 - json.load(open(d / "case.json"))["phi"]) * 0.03 / k["dpdz"])
     r = run("analyse", str(d), "--slices", "3", "--lines", "20", "--grid", "24")
     assert r.returncode == 0, r.stderr
-    a = json.load(open(d / "analysis" / "analysis.json"))
+    def no_nan(c):
+        raise AssertionError(f"bare {c} in the JSON output")
+    a = json.loads((d / "analysis" / "analysis.json").read_text(), parse_constant=no_nan)    # valid JSON
     assert a["percolation"]["p_x"] == 1.0 and a["permeability"]["k"] > 0
     for f in ("snapshot.png", "slice_chords.png", "pore_sizes.png", "chords.csv", "movie.mp4", "k_series.png"):
         assert os.path.exists(d / "analysis" / f), f
     r = run("figures", str(d.parent))
     assert r.returncode == 0, r.stderr
     assert os.path.exists(d.parent / "report" / "table.csv") and os.path.exists(d.parent / "report" / "l_eps.png")
+    t = json.loads((d.parent / "report" / "table.json").read_text(), parse_constant=no_nan)
+    assert t["rows"][0]["k"] > 0 and t["rows"][0]["k_ci95"] is None      # one replica: no interval (null, not NaN)
 
 
 def test_gel_errors(tmp_path):

@@ -47,8 +47,10 @@ def _json_default(o):
 
 
 def _dump_json(obj, path):
+    """Valid JSON: NaN and inf are written as null (read back as nan by :func:`_row`)."""
+    from ..argtypes import json_clean
     with open(path, "w") as fh:
-        json.dump(obj, fh, indent=1, sort_keys=True, default=_json_default, allow_nan=True)
+        json.dump(json_clean(obj), fh, indent=1, sort_keys=True, default=_json_default, allow_nan=False)
         fh.write("\n")
 
 
@@ -228,7 +230,7 @@ def _row(name, a):
     group = c.get("group") or f"{c.get('kind', '')} phi={c.get('phi', 0):.2f}" + (" static" if static else "")
     nan = float("nan")
     fr = a.get("percolation_frames") or [{}]
-    return {"case": c.get("case_base") or name, "replica": int(c.get("replica", 0)), "run": name, "group": group,
+    row = {"case": c.get("case_base") or name, "replica": int(c.get("replica", 0)), "run": name, "group": group,
             "kind": c.get("kind"), "phi": c.get("phi", nan), "eps": c.get("eps", nan),
             "static": static, "n_frames": po.get("n_frames", 0), "mean_l": po.get("mean_l", nan),
             "sem_l": po.get("sem_l", nan), "mean_l_drifting": (po.get("sem_l_detail") or {}).get("drifting", ""),
@@ -252,6 +254,8 @@ def _row(name, a):
             "fraction_in_rouleaux": sh.get("fraction_in_rouleaux", nan),
             "mean_rouleau_size": sh.get("mean_rouleau_size", nan), "asphericity_mean": sh.get("asphericity_mean", nan),
             "contact_distance": (fr[0].get("contact_rule") or {}).get("distance", fr[0].get("cutoff", nan))}
+    # a number that was NaN is null in analysis.json: nan again here
+    return {k: (nan if v is None and k != "kind" else v) for k, v in row.items()}
 
 
 def combine_replicas(rows) -> list:
