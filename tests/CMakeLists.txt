@@ -12,7 +12,7 @@ else()
 endif()
 
 add_library(rbc_testing STATIC cpp/rbc_testing.cpp cpp/test_main.cpp)
-target_link_libraries(rbc_testing PUBLIC ${RBC_LAMMPS_TARGET} MPI::MPI_CXX GTest::gtest)
+target_link_libraries(rbc_testing PUBLIC ${RBC_LAMMPS_TARGET} MPI::MPI_CXX GTest::gtest Eigen3::Eigen PkgConfig::FFTW3)
 target_include_directories(rbc_testing BEFORE PUBLIC cpp ${CMAKE_SOURCE_DIR}/src/driver ${RBC_LAMMPS_INCLUDES})
 target_compile_definitions(rbc_testing PUBLIC RBC_LAMMPS_EXCEPTIONS=${_exc} RBC_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(RBC_REGISTER)
@@ -90,6 +90,13 @@ foreach(d ${_decks})
            ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_deck.py --mpirun ${MPIEXEC_BIN} --np ${_np}
            --lmp ${RBC_LMP} --root ${CMAKE_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/decks/${_tn} ${_d})
   set_tests_properties(deck.${_tn} PROPERTIES LABELS integration TIMEOUT 1200)
+endforeach()
+
+# in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure) = the Python analysis, on 1 and 2 ranks
+foreach(np 1 2)
+  add_test(NAME insitu_vs_python.np${np} COMMAND ${CMAKE_COMMAND} -E env ${RBC_MPI_ENV} MPLBACKEND=Agg
+           ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_insitu.py ${RBC_LMP} ${np} ${MPIEXEC_BIN})
+  set_tests_properties(insitu_vs_python.np${np} PROPERTIES LABELS integration TIMEOUT 600)
 endforeach()
 
 # Python tests

@@ -15,6 +15,10 @@ Correlation function
     interface area per volume), hence C'(0) = −s/(4φ_v(1 − φ_v)) and the mean void chord (isotropic) is
     l_C = 4φ_v/s = −1/((1 − φ_v)·C'(0)).  The slope is fitted over the first ``slope_points`` shells (the grid
     spacing limits its accuracy; use a spacing well below the cell thickness).
+
+Vertex structure factor (:func:`vertex_structure_factor`; in LAMMPS, ``compute rbc/structure``)
+    S(q) = |Σ_r δρ(r) e^{−iq·r}|²/N of the membrane-vertex density ρ on an n_x × n_y × n_z grid (nearest grid
+    point: f = (x − lo)/L wrapped into [0, 1), cell ⌊f n⌋; δρ = ρ − mean, N vertices), shell-averaged as above.
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ import numpy as np
 
 from . import geometry as G
 
-__all__ = ["void_field", "structure_factor", "correlation", "structure_summary"]
+__all__ = ["void_field", "structure_factor", "correlation", "structure_summary", "vertex_structure_factor"]
 
 
 def void_field(X, faces, L, n=128) -> np.ndarray:
@@ -72,6 +76,31 @@ def structure_factor(I, L):
     d = I - I.mean()
     Fk = np.fft.fftn(d)
     S = np.abs(Fk) ** 2 / d.size
+    qs = [2 * np.pi * np.fft.fftfreq(int(n[k]), d=L[k] / n[k]) for k in range(3)]
+    qx, qy, qz = np.meshgrid(*qs, indexing="ij")
+    qm = np.sqrt(qx ** 2 + qy ** 2 + qz ** 2)
+    width = 2 * np.pi / float(L.max())
+    qmax = min(float(np.pi * n[k] / L[k]) for k in range(3))
+    return _shell_average(S, qm, width, qmax)
+
+
+def vertex_structure_factor(P, L, n=64, lo=0.0):
+    """Shell-averaged S(q) of the density of the points ``P`` (m, 3) on a grid of n points per edge (or
+    (nx, ny, nz)) in the periodic box [lo, lo + L): (q, S(q), counts) (module docstring); the definition of
+    LAMMPS's ``compute rbc/structure``."""
+    L = np.broadcast_to(np.asarray(L, float), (3,))
+    lo = np.broadcast_to(np.asarray(lo, float), (3,))
+    n = np.broadcast_to(np.asarray(n, int), (3,))
+    P = np.asarray(P, float).reshape(-1, 3)
+    if len(P) == 0:
+        raise ValueError("no points")
+    f = (P - lo) / L
+    f = f - np.floor(f)
+    idx = np.minimum((f * n).astype(np.int64), n - 1)
+    rho = np.zeros(tuple(int(v) for v in n))
+    np.add.at(rho, (idx[:, 0], idx[:, 1], idx[:, 2]), 1.0)
+    d = rho - len(P) / rho.size
+    S = np.abs(np.fft.fftn(d)) ** 2 / len(P)
     qs = [2 * np.pi * np.fft.fftfreq(int(n[k]), d=L[k] / n[k]) for k in range(3)]
     qx, qy, qz = np.meshgrid(*qs, indexing="ij")
     qm = np.sqrt(qx ** 2 + qy ** 2 + qz ** 2)
