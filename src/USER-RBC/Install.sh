@@ -26,3 +26,25 @@ action () {
 for file in *.cpp *.h; do
   test -f ${file} && action $file
 done
+
+# the in-situ computes need Eigen's headers and FFTW3: PKG_SYSINC/PKG_SYSLIB of the make build
+if (test $mode = 1) then
+  if (test -e ../Makefile.package) then
+    sed -i -e 's/[^ \t]*rbc_SYS[^ \t]* //g' ../Makefile.package
+    sed -i -e 's|^PKG_SYSINC =[ \t]*|&$(rbc_SYSINC) |' ../Makefile.package
+    sed -i -e 's|^PKG_SYSLIB =[ \t]*|&$(rbc_SYSLIB) |' ../Makefile.package
+  fi
+  if (test -e ../Makefile.package.settings) then
+    sed -i -e '/^rbc_SYS/d' ../Makefile.package.settings
+    inc=$(pkg-config --cflags eigen3 2>/dev/null || echo "-I/usr/include/eigen3")
+    lib=$(pkg-config --libs fftw3 2>/dev/null || echo "-lfftw3")
+    printf 'rbc_SYSINC = %s\nrbc_SYSLIB = %s\n' "$inc" "$lib" >> ../Makefile.package.settings
+  fi
+elif (test $mode = 0) then
+  if (test -e ../Makefile.package) then
+    sed -i -e 's/[^ \t]*rbc_SYS[^ \t]* //g' ../Makefile.package
+  fi
+  if (test -e ../Makefile.package.settings) then
+    sed -i -e '/^rbc_SYS/d' ../Makefile.package.settings
+  fi
+fi
