@@ -57,6 +57,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .argtypes import json_clean, nonempty_str, nonneg_float, nonneg_int, open_fraction, positive_float, positive_int
+from .paths import data_root
 from .gel import geometry as G
 
 __all__ = ["CELL_KINDS", "CellTemplate", "load_template", "Suspension", "pack_cells", "place_fluid",
@@ -64,7 +65,7 @@ __all__ = ["CELL_KINDS", "CellTemplate", "load_template", "Suspension", "pack_ce
            "random_rotations",
            "nematic_order", "register_cli", "PackingError"]
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+ROOT = data_root()   # checkout, installed share/user-rbc or $USER_RBC_ROOT (userrbc.paths)
 POTENTIALS = os.path.join(ROOT, "potentials")
 
 #: cell kinds: (template stem, parameter file) in potentials/

@@ -35,12 +35,13 @@ from dataclasses import dataclass, field, asdict
 import numpy as np
 
 from .argtypes import float_list, nonempty_str, nonneg_float, nonneg_int, open_fraction, positive_float, positive_int
+from .paths import data_root, default_lmp
 
 __all__ = ["REQUIRED_STYLES", "DECK", "available_styles", "missing_styles", "deck_defaults", "case_vars",
            "vars_text", "read_numbers", "Case", "paper_cases",
            "reduced_cases", "replicate", "prepare_case", "run_case", "run_sweep", "register_cli"]
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+ROOT = data_root()   # checkout, installed share/user-rbc or $USER_RBC_ROOT (userrbc.paths)
 
 #: styles the suspension deck uses: (LAMMPS kind, name)
 REQUIRED_STYLES = (("bond", "wlc/pow"), ("dihedral", "rbc/bend"), ("fix", "rbc/areavolume"),
@@ -478,7 +479,7 @@ def register_cli(subparsers) -> None:
 
     q = sub.add_parser("run", help="build and run every case (skips finished ones, resumes), then analyse")
     common(q)
-    q.add_argument("--lmp", type=nonempty_str, default=os.path.join(ROOT, "build", "lmp_rbc"),
+    q.add_argument("--lmp", type=nonempty_str, default=default_lmp(ROOT),
                    help="LAMMPS executable with USER-RBC")
     q.add_argument("--np", type=nonneg_int, default=2, help="MPI ranks (default 2; 0 = no mpirun)")
     q.add_argument("--mpirun", type=nonempty_str, default="mpirun")
