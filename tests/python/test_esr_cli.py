@@ -11,14 +11,11 @@ from PIL import Image
 
 from userrbc.esr.synthetic import cuvette_frame, synthetic_series, write_series_csv
 
-PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-PYPATH = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "python"))
+from _pyenv import PYTHON as PY, env as _env  # noqa: E402
 
 
 def run(*args, cwd=None):
-    env = dict(os.environ)
-    env["PYTHONPATH"] = PYPATH + os.pathsep + env.get("PYTHONPATH", "")
-    env["MPLBACKEND"] = "Agg"
+    env = _env(MPLBACKEND="Agg")
     env.pop("USERRBC_ESR_DEBUG", None)
     return subprocess.run([PY, "-m", "userrbc.esr", *map(str, args)], capture_output=True, text=True, env=env,
                           cwd=cwd, timeout=120)

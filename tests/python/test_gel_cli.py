@@ -11,8 +11,8 @@ import pytest
 from userrbc.gel import geometry as G
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+from _pyenv import PYTHON, env as _env  # noqa: E402
+ENV = _env()
 
 
 def run(*args, cwd=None):

@@ -15,8 +15,8 @@ from userrbc import templates as T
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 POT = os.path.join(ROOT, "potentials")
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+from _pyenv import PYTHON, env as _env  # noqa: E402
+ENV = _env()
 
 
 def run_cli(*args, cwd=None):

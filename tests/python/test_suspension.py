@@ -14,8 +14,8 @@ from userrbc import suspension as S
 from userrbc.gel import geometry as G
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
-ENV = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+from _pyenv import PYTHON, env as _env  # noqa: E402
+ENV = _env()
 
 
 @pytest.fixture(scope="module")
