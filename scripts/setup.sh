@@ -23,6 +23,7 @@ PKGS=(build-essential cmake ninja-build pkg-config git dpkg-dev
       lammps liblammps-dev openmpi-bin libopenmpi-dev
       libeigen3-dev libfftw3-dev libgtest-dev libgmock-dev librandom123-dev
       python3-numpy python3-scipy python3-matplotlib python3-skimage python3-pytest python3-pil
+      python3-venv python3-setuptools python3-wheel
       ffmpeg valgrind ccache libpng-dev libjpeg-dev zlib1g-dev)
 
 # --- deb-src entries, derived from the system's own apt sources (no host written here) ---
