@@ -626,7 +626,7 @@ std::string RBCMesh::check_dihedrals(LAMMPS *lmp, const std::string &style, cons
     const tagint *d = &dihedrals[k];
     add_edge_record(out, d[1], d[2], 1, d[4], d[1], d[0], d[3]);
   }
-  const std::vector<tagint> rbuf = exchange(lmp, out);
+  const std::vector<tagint> rbuf = RBCMesh::exchange(lmp, out);   // qualified: with <utility> in scope ADL also finds std::exchange (C++14)
 
   const int nrec = (int) rbuf.size() / 7;
   std::vector<int> order(nrec);
