@@ -40,10 +40,12 @@ fi
 build_logged() {
   local log=$1; shift
   "$@" >"$log" 2>&1 &
-  local pid=$! t=$SECONDS
+  local pid=$! t=$SECONDS next=$((SECONDS + 30))
   while kill -0 $pid 2>/dev/null; do
-    sleep 5; [ $(( (SECONDS - t) % 30 )) -lt 5 ] && kill -0 $pid 2>/dev/null \
-      && echo "install_test.sh: [$STEP] $(grep -oE '^\[[0-9]+/[0-9]+\]' "$log" | tail -1) $((SECONDS - t)) s"
+    sleep 5
+    if [ $SECONDS -ge $next ] && kill -0 $pid 2>/dev/null; then
+      echo "install_test.sh: [$STEP] $(grep -oE '^\[[0-9]+/[0-9]+\]' "$log" | tail -1) $((SECONDS - t)) s"; next=$((SECONDS + 30))
+    fi
   done
   wait $pid || { grep -B2 -A10 -m3 -E "error|Error" "$log" | head -40 >&2; return 1; }
 }
