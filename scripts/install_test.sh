@@ -96,7 +96,8 @@ for f in bin/lmp_rbc bin/userrbc lib/lammps/plugins/rbcplugin.so share/user-rbc/
   [ -e "$P/$f" ] || fail "not installed: $P/$f"
 done
 # text files must not name the checkout or the build tree, nor may the binaries' RUNPATH (their debug info does)
-if grep -rlIF -e "$ROOT" -e "$SYS" "$P" >"$WORK/refs.txt" 2>/dev/null; then
+# (committed LAMMPS logs, log.*, are records of runs and name the directories they ran in: left out)
+if grep -rlIF --exclude='log.*' -e "$ROOT" -e "$SYS" "$P" >"$WORK/refs.txt" 2>/dev/null; then
   fail "installed files refer to the checkout or the build tree: $(head -3 "$WORK/refs.txt" | tr '\n' ' ')"
 fi
 for f in "$P/bin/lmp_rbc" "$P/lib/lammps/plugins/rbcplugin.so"; do
