@@ -137,8 +137,9 @@ namespace RBCArgs {
   // (or, with newton on, on a ghost, before reverse communication adds it to its owner) stops the run with
   // the style, the step and the atom.  Pair styles run first in a step, so the force array holds this
   // style's forces (and those of earlier, already checked sub-styles of a hybrid) only.  One pass sums all
-  // components (NaN and inf propagate); only when the sum is not finite are the atoms searched.  Not
-  // collective: Error::one on the rank that holds the atom.
+  // components (NaN and inf propagate); only when the sum is not finite are the atoms searched.  Cost: about
+  // 1 ns per owned and ghost atom (measured 0.9-1.0 ns on the development machine) per style, against
+  // 1.3 us per particle for a whole step of the suspension deck.  Not collective: Error::one on the rank that holds the atom.
   inline void forces_finite(const char *file, int line, LAMMPS *lmp, const std::string &style)
   {
     Atom *atom = lmp->atom;
