@@ -124,6 +124,21 @@ def vars_text(v: dict, header: str = "") -> str:
     return "\n".join(out) + "\n"
 
 
+#: the regime the permeability formula and the unit mapping assume (Stokes flow, incompressible fluid): a case
+#: outside it is flagged (issue 16: no convergence in Re has been shown yet for the decks' Re = 0.54)
+REGIME_LIMITS = {"Re": 0.1, "Ma": 0.1}
+
+
+def regime_warnings(numbers: dict) -> list:
+    """Which of the deck's dimensionless numbers lie outside :data:`REGIME_LIMITS` (one text per number)."""
+    out = []
+    for k, lim in REGIME_LIMITS.items():
+        v = numbers.get(k)
+        if v is not None and v == v and v > lim:
+            out.append(f"{k} = {v:.3g} > {lim:g}")
+    return out
+
+
 def read_numbers(log_path: str) -> dict:
     """The ``SUSPENSION_NUMBERS`` line the deck prints at set-up (forces, Re, Ma, Sc, Pe, dt in s) as a dict."""
     try:
@@ -362,6 +377,14 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
     if numbers:                                 # forces and dimensionless numbers as the deck computed them
         case.update({"numbers": numbers, "f_rbc": numbers.get("f_rbc", 0.0), "f_fl": numbers.get("f_fl", 0.0),
                      "eta": numbers.get("eta", case.get("eta", 1.0))})
+        warn = regime_warnings(numbers)
+        case["regime_warnings"] = warn
+        if warn and not case.get("_regime_warned"):
+            stream = progress.stream if progress is not None else sys.stderr
+            stream.write(f"\nsweep: warning: case {name or os.path.basename(case_dir)} runs at {', '.join(warn)}: "
+                         "outside the Stokes regime (Re, Ma <= 0.1) that k and the unit mapping assume, and no "
+                         "convergence in Re has been shown for it (doc/suspension.md)\n")
+            case["_regime_warned"] = True
         with open(os.path.join(case_dir, "case.json"), "w") as fh:
             json.dump(json_clean(case), fh, indent=1, sort_keys=True, allow_nan=False)
     if ok:

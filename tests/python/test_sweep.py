@@ -43,6 +43,12 @@ def test_paper_cases():
     assert len(W.reduced_cases()) == 3
 
 
+def test_regime_warnings():
+    assert W.regime_warnings({"Re": 0.5428, "Ma": 0.0058}) == ["Re = 0.543 > 0.1"]
+    assert W.regime_warnings({"Re": 0.05, "Ma": 0.2}) == ["Ma = 0.2 > 0.1"]
+    assert W.regime_warnings({"Re": 0.1, "Ma": 0.1}) == [] and W.regime_warnings({}) == []
+
+
 def test_style_check(tmp_path):
     d = tmp_path / "src" / "USER-RBC"
     d.mkdir(parents=True)
@@ -78,6 +84,9 @@ def test_skip_and_resume_with_a_stand_in_lammps(tmp_path):
     assert cj["n_cells"] == 2 and cj["n_vertices"] == 1000
     # the forces and numbers are those the deck printed; the deck is the plain file, with the case's variables
     assert cj["f_rbc"] == 0.03 and cj["f_fl"] == 3.0 and cj["numbers"]["Re"] == 0.5
+    # Re = 0.5 is outside the Stokes regime: said once (the case ran in two segments), and kept in case.json
+    assert err.getvalue().count("sweep: warning: case tiny runs at Re = 0.5 > 0.1: outside the Stokes regime") == 1
+    assert cj["regime_warnings"] == ["Re = 0.5 > 0.1"]
     assert (out / "tiny" / "deck.txt").read_text().split() == [W.DECK, "rbc_500", "2.5"]
     assert not (out / "tiny" / "in.suspension").exists()
 
