@@ -69,6 +69,17 @@ def _shell_average(field3, kmag, width, kmax=None):
         return np.arange(nb) * width, s / c, c
 
 
+def _q_shells(S, L, n):
+    """Shell average of a power spectrum S on the FFT grid n of the box L: |q| shells of width 2π/L_max up to
+    q_max = min π n_k/L_k (:func:`_shell_average`)."""
+    qs = [2 * np.pi * np.fft.fftfreq(int(n[k]), d=L[k] / n[k]) for k in range(3)]
+    qx, qy, qz = np.meshgrid(*qs, indexing="ij")
+    qm = np.sqrt(qx ** 2 + qy ** 2 + qz ** 2)
+    width = 2 * np.pi / float(L.max())
+    qmax = min(float(np.pi * n[k] / L[k]) for k in range(3))
+    return _shell_average(S, qm, width, qmax)
+
+
 def structure_factor(I, L):
     """Shell-averaged S(q) of the void indicator: (q, S(q), counts), q in rad/µm."""
     L = np.broadcast_to(np.asarray(L, float), (3,))
@@ -76,12 +87,7 @@ def structure_factor(I, L):
     d = I - I.mean()
     Fk = np.fft.fftn(d)
     S = np.abs(Fk) ** 2 / d.size
-    qs = [2 * np.pi * np.fft.fftfreq(int(n[k]), d=L[k] / n[k]) for k in range(3)]
-    qx, qy, qz = np.meshgrid(*qs, indexing="ij")
-    qm = np.sqrt(qx ** 2 + qy ** 2 + qz ** 2)
-    width = 2 * np.pi / float(L.max())
-    qmax = min(float(np.pi * n[k] / L[k]) for k in range(3))
-    return _shell_average(S, qm, width, qmax)
+    return _q_shells(S, L, n)
 
 
 def vertex_structure_factor(P, L, n=64, lo=0.0):
@@ -101,12 +107,7 @@ def vertex_structure_factor(P, L, n=64, lo=0.0):
     np.add.at(rho, (idx[:, 0], idx[:, 1], idx[:, 2]), 1.0)
     d = rho - len(P) / rho.size
     S = np.abs(np.fft.fftn(d)) ** 2 / len(P)
-    qs = [2 * np.pi * np.fft.fftfreq(int(n[k]), d=L[k] / n[k]) for k in range(3)]
-    qx, qy, qz = np.meshgrid(*qs, indexing="ij")
-    qm = np.sqrt(qx ** 2 + qy ** 2 + qz ** 2)
-    width = 2 * np.pi / float(L.max())
-    qmax = min(float(np.pi * n[k] / L[k]) for k in range(3))
-    return _shell_average(S, qm, width, qmax)
+    return _q_shells(S, L, n)
 
 
 def correlation(I, L):
