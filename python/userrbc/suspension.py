@@ -61,7 +61,7 @@ from .paths import data_root
 from .gel import geometry as G
 
 __all__ = ["CELL_KINDS", "CellTemplate", "load_template", "Suspension", "pack_cells", "place_fluid",
-           "build_suspension", "write_data", "write_vars", "fibrinogen_to_eps", "detachment_force_pN",
+           "build_suspension", "refill_suspension", "write_data", "write_vars", "fibrinogen_to_eps", "detachment_force_pN",
            "random_rotations",
            "nematic_order", "register_cli", "PackingError"]
 
@@ -555,6 +555,44 @@ def build_suspension(box=25.0, phi=0.35, kind="rbc", template=None, fluid_densit
     return Suspension(T, kind, L, pk, X, fluid, cyt, params, info)
 
 
+def refill_suspension(dump: str, kind: str = "rbc", template=None, step=None, fluid_density=3.0, eps=0.0,
+                      fluid_gap=0.4, cytosol=False, jitter=0.0, seed=1, **extra) -> Suspension:
+    """A suspension whose cells are those of one frame of a cell dump (``dump``: ``id mol type xu yu zu``, e.g.
+    ``dump.cells.0`` of examples/trends/in.gel), deformed as they are there, with fresh fluid placed around (and,
+    with ``cytosol``, inside) them: stage 2 of the two-stage protocol (examples/trends/README.md), the fluid
+    inserted into a gel formed without it.  ``step``: the frame's time step (default: the last frame).  The box
+    is the dump's; the bonded topology is the template's, so the dump must hold whole cells of that template."""
+    from .gel import dumps as D
+
+    if kind not in CELL_KINDS:
+        raise ValueError(f"unknown cell kind '{kind}': choose one of {', '.join(CELL_KINDS)}")
+    if fluid_density < 0:
+        raise ValueError(f"fluid density must be >= 0 per um^3, got {fluid_density}")
+    T = load_template(template or os.path.join(POTENTIALS, CELL_KINDS[kind][0]))
+    frames, F = D.load_cells(dump, T.path, steps=None if step is None else [int(step)])
+    fr = frames[-1]
+    if F.shape != T.faces.shape or not np.array_equal(F, T.faces):
+        raise ValueError(f"{dump}: its cells are not of template {T.stem} (faces differ)")
+    X = np.asarray(fr.X, float)
+    if X.ndim != 3 or X.shape[1] != T.nv:
+        raise ValueError(f"{dump}: step {fr.step} holds no whole cells of {T.nv} vertices")
+    L = np.asarray(fr.L, float)
+    rng = np.random.default_rng(seed + 7919)
+    t1 = time.time()
+    fluid, cyt = place_fluid(X, T.faces, L, fluid_density, rng, jitter=jitter, gap=fluid_gap, cytosol=cytosol)
+    n = len(X)
+    info = {"n_cells": n, "phi_target": float("nan"), "phi": n * T.volume / float(np.prod(L)),
+            "cell_volume_um3": T.volume, "cell_area_um2": T.area, "packing": {"from_dump": os.path.abspath(dump),
+                                                                            "step": int(fr.step)},
+            "time_pack_s": 0.0, "time_fluid_s": time.time() - t1, "n_fluid": len(fluid), "n_cytosol": len(cyt),
+            "seed": seed, "nematic_order_of_cell_axes": float("nan")}
+    params = {"kind": kind, "template": T.stem, "params_file": CELL_KINDS[kind][1], "eps": float(eps),
+              "detachment_force_pN_estimate": detachment_force_pN(float(eps)), "fluid_density": fluid_density,
+              "gap": float("nan"), "fluid_gap": fluid_gap, "from_dump": os.path.abspath(dump), "from_step": int(fr.step)}
+    params.update(extra)
+    return Suspension(T, kind, L, None, X, fluid, cyt, params, info)
+
+
 # ----------------------------------------------------------------------------------------------------------------
 # writing
 # ----------------------------------------------------------------------------------------------------------------
@@ -606,13 +644,14 @@ def write_data(susp: Suspension, path: str) -> None:
 def write_vars(susp: Suspension, path: str, data_name: str = "data.suspension", **opts) -> dict:
     """The include file of the deck variables of this suspension (``-var vars <path>`` of
     examples/sweep/in.suspension; :func:`userrbc.sweep.case_vars`)."""
-    from .sweep import case_vars, vars_text
+    from .sweep import DECK, ROOT, case_vars, vars_text
 
     v = case_vars(susp, data_name=data_name, **opts)
+    deck = os.path.relpath(opts.get("deck", DECK), ROOT)
     head = (f"USER-RBC suspension: {susp.n_cells} {susp.kind} cells ({susp.template.stem}), phi = {susp.phi:.4f}, "
             f"box {' x '.join(f'{x:g}' for x in susp.L)} um, {len(susp.fluid)} plasma + {len(susp.cytosol)} "
             "cytosol particles.\nWritten by python -m userrbc suspension: the variables of "
-            "examples/sweep/in.suspension for this data file\n(include this file before the deck, or give the "
+            f"{deck} for this data file\n(include this file before the deck, or give the "
             "values with -var).")
     with open(path, "w", newline="\n") as fh:
         fh.write(vars_text(v, head))
@@ -686,6 +725,11 @@ def register_cli(subparsers) -> None:
     p.add_argument("--allow-partial", action="store_true", help="write the jammed state if phi is not reached")
     p.add_argument("--no-check", action="store_true", help="skip the exact overlap check")
     p.add_argument("--run-steps", type=positive_int, default=None, help="production steps in the deck (variable nsteps)")
+    p.add_argument("--from-dump", default=None, metavar="DUMP",
+                   help="take the cells (deformed, as they are) from a cell dump (id mol type xu yu zu, e.g. "
+                        "in.gel's dump.cells.0) and place fresh fluid around them; the box is the dump's "
+                        "(--box, --phi, --gap and the packing options are then not used)")
+    p.add_argument("--step", type=nonneg_int, default=None, help="with --from-dump: the frame (default: the last)")
     p.add_argument("-o", "--output", type=nonempty_str, required=True, help="output directory")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=_cli)
@@ -708,10 +752,18 @@ def _cli(a) -> int:
             sys.stderr.flush()
 
     box = a.box[0] if len(a.box) == 1 else a.box
-    susp = build_suspension(box=box, phi=a.phi, kind=a.cell, template=a.template, fluid_density=a.fluid_density,
-                            eps=eps, seed=a.seed, gap=a.gap, fluid_gap=a.fluid_gap, cytosol=a.cytosol,
-                            check=not a.no_check, allow_partial=a.allow_partial, max_iter=a.max_iter,
-                            progress=progress, fibrinogen_mgdl=a.fibrinogen)
+    if a.step is not None and not a.from_dump:
+        raise ValueError("--step needs --from-dump")
+    if a.from_dump:
+        susp = refill_suspension(a.from_dump, kind=a.cell, template=a.template, step=a.step,
+                                 fluid_density=a.fluid_density, eps=eps, fluid_gap=a.fluid_gap, cytosol=a.cytosol,
+                                 seed=a.seed, fibrinogen_mgdl=a.fibrinogen)
+    else:
+        susp = build_suspension(box=box, phi=a.phi, kind=a.cell, template=a.template,
+                                fluid_density=a.fluid_density, eps=eps, seed=a.seed, gap=a.gap,
+                                fluid_gap=a.fluid_gap, cytosol=a.cytosol, check=not a.no_check,
+                                allow_partial=a.allow_partial, max_iter=a.max_iter, progress=progress,
+                                fibrinogen_mgdl=a.fibrinogen)
     if not a.quiet:
         sys.stderr.write("\n")
     opts = {}
@@ -724,9 +776,12 @@ def _cli(a) -> int:
         i = susp.info
         ov = i.get("overlap_check", {})
         sys.stdout.write(
-            f"{i['n_cells']} {susp.kind} cells, phi = {i['phi']:.4f} (target {a.phi}), eps = {eps:.4g} kBT, "
-            f"{i['n_fluid']} fluid particles; packing {i['time_pack_s']:.1f} s "
-            f"({i['packing']['iterations']} iterations), fluid {i['time_fluid_s']:.1f} s")
+            f"{i['n_cells']} {susp.kind} cells, phi = {i['phi']:.4f}"
+            + ("" if a.from_dump else f" (target {a.phi})") + f", eps = {eps:.4g} kBT, "
+            f"{i['n_fluid']} fluid particles; " +
+            (f"cells from {a.from_dump}, step {i['packing']['step']}" if a.from_dump else
+             f"packing {i['time_pack_s']:.1f} s ({i['packing']['iterations']} iterations)") +
+            f", fluid {i['time_fluid_s']:.1f} s")
         if ov:
             sys.stdout.write(f"; overlap check: {ov['n_vertices_inside']} vertices inside, "
                              f"{ov['n_edge_crossings']} edge crossings, min vertex distance "

@@ -77,6 +77,12 @@ def _g(x):
 
 #: the suspension deck the sweep runs: a plain LAMMPS input file
 DECK = os.path.join(ROOT, "examples", "sweep", "in.suspension")
+#: the deck of each protocol: ``full`` = cells in SDPD plasma and cytosol under the sedimentation counter-force
+#: (in.suspension); ``implicit`` = the cells alone under Stokes-matched Langevin friction, no fluid, no flow
+#: (examples/trends/in.gel, the gel-formation stage of the two-stage protocol, examples/trends/README.md)
+DECKS = {"full": DECK, "implicit": os.path.join(ROOT, "examples", "trends", "in.gel")}
+#: what the decks print when they finish (the runner writes ``done`` only then)
+_COMPLETE = re.compile(r"^USER-RBC (suspension|gel) run complete", re.M)
 
 
 def deck_defaults(path: str = DECK) -> dict:
@@ -90,10 +96,12 @@ def deck_defaults(path: str = DECK) -> dict:
     return out
 
 
-def case_vars(susp, data_name: str = "data.suspension", **opts) -> dict:
+def case_vars(susp, data_name: str = "data.suspension", deck: str = DECK, **opts) -> dict:
     """The deck variables of a built :class:`~userrbc.suspension.Suspension`: what the data file needs (template,
     parameter file, cytosol, fluid density, φ, ε, the sphere's own A0 and V0) plus the given run options
-    (``nsteps=...``, ``dt=...``; any deck variable).  A static case gets ``sed_scale 0``."""
+    (``nsteps=...``, ``dt=...``; any deck variable).  A static case gets ``sed_scale 0``.  ``deck``: the deck
+    file (:data:`DECKS`); of the data file's values only those the deck declares are kept, a run option it does
+    not declare is an error."""
     T = susp.template
     v = {"data": data_name, "template": T.stem, "params": susp.params.get("params_file", "rbc_params.in"),
          "phi": f"{susp.phi:.6f}", "eps": _g(float(susp.params.get("eps", 0.0))),
@@ -106,12 +114,13 @@ def case_vars(susp, data_name: str = "data.suspension", **opts) -> dict:
         v["sedstyle"] = "addforce"
     if "rbc/coupling" not in available_styles().get("pair", {}):
         v["coupling"] = "sdpd"
-    known = deck_defaults()
+    known = deck_defaults(deck)
+    v = {k: x for k, x in v.items() if k in known or k.startswith("rbc_")}
     for k, x in opts.items():
         if x is None:
             continue
         if k not in known and not k.startswith("rbc_"):      # rbc_*: the parameter file's variables
-            raise ValueError(f"unknown deck variable '{k}' (the variables of {os.path.relpath(DECK, ROOT)}: "
+            raise ValueError(f"unknown deck variable '{k}' (the variables of {os.path.relpath(deck, ROOT)}: "
                              f"{', '.join(sorted(known))})")
         v[k] = _g(x) if isinstance(x, float) else x
     return v
@@ -140,11 +149,12 @@ def regime_warnings(numbers: dict) -> list:
 
 
 def read_numbers(log_path: str) -> dict:
-    """The ``SUSPENSION_NUMBERS`` line the deck prints at set-up (forces, Re, Ma, Sc, Pe, dt in s) as a dict."""
+    """The ``SUSPENSION_NUMBERS`` line in.suspension prints at set-up (forces, Re, Ma, Sc, Pe, dt in s), or the
+    ``GEL_NUMBERS`` line of in.gel (friction, damping time, inertia ratio, dt in s), as a dict."""
     try:
         with open(log_path, errors="replace") as fh:
             for ln in fh:
-                if ln.startswith("SUSPENSION_NUMBERS"):
+                if ln.startswith(("SUSPENSION_NUMBERS", "GEL_NUMBERS")):
                     w = ln.split()[1:]
                     return {w[i]: float(w[i + 1]) for i in range(0, len(w) - 1, 2)}
     except OSError:
@@ -228,14 +238,22 @@ def reduced_cases(phi=0.25, epss=(0.0, 2.5, 4.4), box=16.0) -> list:
 
 
 REDUCED_DECK = dict(nsteps=4000, nrelax=300, ndump=400, nave=50, nthermo=200, nrestart=2000)
+#: the quick sweep's run options for the implicit protocol: the same steps and dump times as REDUCED_DECK
+REDUCED_IMPLICIT_DECK = dict(nsteps=4300, ndump=430, nthermo=200, nrestart=2000)
 
 
 def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6, deck_opts=None,
-                 build_opts=None) -> dict:
+                 build_opts=None, protocol: str = "full") -> dict:
     """Build the suspension of ``case`` into ``out/<name>/`` (if not there yet): data.suspension, case.vars (the
-    deck's variables) and case.json."""
+    deck's variables) and case.json.  ``protocol`` (:data:`DECKS`): ``implicit`` builds the cells alone (no
+    fluid) for examples/trends/in.gel."""
     from . import suspension as S
 
+    if protocol not in DECKS:
+        raise ValueError(f"unknown protocol '{protocol}': choose one of {', '.join(DECKS)}")
+    deck = DECKS[protocol]
+    if protocol == "implicit":
+        fluid_density, cytosol = 0.0, False
     d = os.path.join(out, case.name)
     os.makedirs(d, exist_ok=True)
     cj = os.path.join(d, "case.json")
@@ -248,9 +266,9 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
                               eps=case.eps, seed=case.seed, gap=gap, cytosol=cytosol, static=case.static, **bo)
     dopts = dict(deck_opts or {})
     dopts.update(case.deck)                    # per-case deck settings (a replica's noise seed)
-    S.write_suspension(susp, d, **dopts)
-    v = case_vars(susp, **dopts)
-    o = deck_defaults()
+    S.write_suspension(susp, d, deck=deck, **dopts)
+    v = case_vars(susp, deck=deck, **dopts)
+    o = deck_defaults(deck)
     o.update({k: str(x) for k, x in v.items()})
     # adhesive contact (percolation, clusters) from the deck's pair potential; eps = 0 runs WCA: no contact
     from .gel.contact import contact_rule
@@ -263,8 +281,9 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
     info.update({"phi_built": susp.phi, "n_cells": susp.n_cells, "n_vertices": nv, "n_fluid": nf,
                  "n_cytosol": len(susp.cytosol), "volume": float(np.prod(susp.L)),
                  "box_um": susp.L.tolist(), "contact": rule.as_dict(), "contact_cutoff": rule.distance,
-                 "template_mol": susp.template.path, "total_steps": int(o["nrelax"]) + int(o["nsteps"]),
-                 "nrelax": int(o["nrelax"]), "vars": v, "deck": o, "deck_file": os.path.relpath(DECK, ROOT),
+                 "template_mol": susp.template.path, "total_steps": int(o.get("nrelax", 0)) + int(o["nsteps"]),
+                 "nrelax": int(o.get("nrelax", 0)), "vars": v, "deck": o, "deck_file": os.path.relpath(deck, ROOT),
+                 "protocol": protocol,
                  "builder": {k: x for k, x in susp.info.items() if k != "overlap_check"}})
     with open(cj, "w") as fh:
         json.dump(json_clean(info), fh, indent=1, sort_keys=True, default=S._json_default, allow_nan=False)
@@ -354,7 +373,8 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
     cv = []
     for k, x in case.get("vars", {}).items():
         cv += ["-var", k, str(x)]
-    cmd = launcher + [os.path.abspath(lmp), "-in", DECK, "-log", os.path.basename(log), "-screen", "none"] + cv + var
+    deck = os.path.join(ROOT, case.get("deck_file", os.path.relpath(DECK, ROOT)))
+    cmd = launcher + [os.path.abspath(lmp), "-in", deck, "-log", os.path.basename(log), "-screen", "none"] + cv + var
     with open(os.path.join(case_dir, f"screen.{seg}.txt"), "w") as scr:
         p = subprocess.Popen(cmd, cwd=case_dir, stdout=scr, stderr=subprocess.STDOUT, env=_env())
         t0 = time.time()
@@ -370,7 +390,7 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
     if ok:
         try:
             with open(log) as fh:
-                ok = "USER-RBC suspension run complete" in fh.read()
+                ok = _COMPLETE.search(fh.read()) is not None
         except OSError:
             ok = False
     numbers = read_numbers(log)
@@ -394,12 +414,12 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
 
 
 def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_opts=None, build_opts=None,
-              analyse=True, stream=None, keep_going=True, dry_run=False) -> dict:
+              analyse=True, stream=None, keep_going=True, dry_run=False, protocol="full") -> dict:
     """Build, run and analyse ``cases`` under ``out`` (module docstring)."""
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "sweep.json"), "w") as fh:
         json.dump({"cases": [c.as_dict() for c in cases], "lmp": lmp, "np": np_, "deck": deck_opts or {},
-                   "fluid_density": fluid_density}, fh, indent=1)
+                   "fluid_density": fluid_density, "protocol": protocol}, fh, indent=1)
     pr = Progress(len(cases), stream)
     status = {}
     for c in cases:
@@ -410,7 +430,8 @@ def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_o
             pr.show(c.name, note="done")
             continue
         pr.show(c.name, note="building")
-        prepare_case(c, out, fluid_density=fluid_density, deck_opts=deck_opts, build_opts=build_opts)
+        prepare_case(c, out, fluid_density=fluid_density, deck_opts=deck_opts, build_opts=build_opts,
+                     protocol=protocol)
         if dry_run:
             status[c.name] = "built"
             pr.done += 1
@@ -436,6 +457,14 @@ def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_o
 # ----------------------------------------------------------------------------------------------------------------
 # command line
 # ----------------------------------------------------------------------------------------------------------------
+def _var_item(text):
+    """argparse type of --var: NAME=VALUE, NAME a LAMMPS variable name, VALUE one word."""
+    name, sep, value = text.partition("=")
+    if not sep or not re.fullmatch(r"[A-Za-z_]\w*", name) or not value or any(c.isspace() for c in value):
+        raise argparse.ArgumentTypeError(f"'{text}': expected NAME=VALUE (a deck variable and one value)")
+    return name, value
+
+
 def _floats(item):
     """argparse type: a non-empty comma-separated tuple of numbers, each checked by ``item``."""
     conv = float_list(item)
@@ -496,6 +525,12 @@ def register_cli(subparsers) -> None:
         q.add_argument("--ndump", type=positive_int, default=None)
         q.add_argument("--nimage", type=nonneg_int, default=None, help="dump image interval (movie frames; 0 = none)")
         q.add_argument("--only", type=nonempty_str, default=None, help="comma-separated case names to run")
+        q.add_argument("--protocol", choices=sorted(DECKS), default="full",
+                       help="full: cells in SDPD fluid under the sedimentation counter-force (in.suspension, "
+                            "default); implicit: the cells alone under Stokes-matched Langevin friction "
+                            "(examples/trends/in.gel; no fluid, no flow, no k)")
+        q.add_argument("--var", action="append", default=[], type=_var_item, metavar="NAME=VALUE",
+                       help="set any variable of the protocol's deck (repeatable), e.g. --var fscale=3")
         q.add_argument("--replicas", type=positive_int, default=1,
                        help="independent replicas per case (own packing and noise seed; the table gives mean "
                             "and 95%% interval over them; default 1)")
@@ -539,11 +574,21 @@ def _cases_from_args(a):
         if unknown:
             raise ValueError(f"unknown case(s): {', '.join(sorted(unknown))}")
         cases = [c for c in cases if c.name in want]
-    deck = dict(REDUCED_DECK) if a.reduced else {}
+    implicit = getattr(a, "protocol", "full") == "implicit"
+    deck = (dict(REDUCED_IMPLICIT_DECK) if implicit else dict(REDUCED_DECK)) if a.reduced else {}
     for k in ("nsteps", "nrelax", "dt", "fsed", "sed_scale", "ndump", "nimage"):
         v = getattr(a, k)
         if v is not None:
+            if implicit and k in ("nrelax", "fsed", "sed_scale", "nimage"):
+                raise ValueError(f"--{k.replace('_', '-')} has no meaning in the implicit protocol "
+                                 "(no fluid, no sedimentation force: examples/trends/in.gel)")
             deck[k] = v
+    known = deck_defaults(DECKS[getattr(a, "protocol", "full")])
+    for k, v in getattr(a, "var", []):
+        if k not in known and not k.startswith("rbc_"):
+            raise ValueError(f"--var {k}: not a variable of {os.path.relpath(DECKS[a.protocol], ROOT)} "
+                             f"(its variables: {', '.join(sorted(known))})")
+        deck[k] = v
     return cases, deck
 
 
@@ -557,7 +602,7 @@ def _cli_run(a):
         raise ValueError(f"--lmp {a.lmp} is not an executable file")
     cases, deck = _cases_from_args(a)
     r = run_sweep(cases, a.out, a.lmp, a.np, a.mpirun, a.fluid_density, deck_opts=deck,
-                  analyse=not a.no_analysis, dry_run=a.dry_run)
+                  analyse=not a.no_analysis, dry_run=a.dry_run, protocol=a.protocol)
     for k, v in r["status"].items():
         sys.stdout.write(f"{k}: {v}\n")
         if v == "FAILED":

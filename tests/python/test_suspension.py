@@ -215,3 +215,52 @@ def test_phi045_demo_box():
     assert s.n_cells == 39 and s.phi == pytest.approx(0.45, abs=0.01)
     ov = s.info["overlap_check"]
     assert ov["n_vertices_inside"] == 0 and ov["n_edge_crossings"] == 0 and ov["min_vertex_distance"] >= 0.4
+
+
+def _write_xu_dump(path, frames, L):
+    """A LAMMPS text dump of ``id mol type xu yu zu`` (unwrapped, unsorted), as in.gel writes it."""
+    with open(path, "w") as fh:
+        for step, X in frames:
+            nc, nv, _ = X.shape
+            flat = X.reshape(-1, 3)
+            fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{nc * nv}\n"
+                     f"ITEM: BOX BOUNDS pp pp pp\n0 {L[0]}\n0 {L[1]}\n0 {L[2]}\nITEM: ATOMS id mol type xu yu zu\n")
+            for i in np.random.default_rng(step).permutation(nc * nv):
+                fh.write(f"{i + 1} {i // nv + 1} 1 {flat[i, 0]:.8f} {flat[i, 1]:.8f} {flat[i, 2]:.8f}\n")
+
+
+def test_refill_from_dump_keeps_the_deformed_cells(tmp_path):
+    """Stage 2 of the two-stage protocol: the cells of a dump frame, as they are, with fluid placed around (and
+    inside) them; the frame is chosen by step; a dump of another template is refused."""
+    s = S.build_suspension(box=14.0, phi=0.15, kind="rbc", fluid_density=0.0, seed=2, check=False)
+    X0 = s.cells.copy()
+    X1 = X0.copy()
+    X1[0] = X1[0].mean(axis=0) + 0.8 * (X1[0] - X1[0].mean(axis=0))     # one cell shrunk: "deformed"
+    X1[1] += np.array([14.0, 0.0, -14.0])                                   # one cell a box image away
+    dump = tmp_path / "dump.cells.0"
+    _write_xu_dump(dump, [(0, X0), (500, X1)], s.L)
+    r = S.refill_suspension(str(dump), fluid_density=1.0, cytosol=True, eps=2.5)
+    assert r.n_cells == s.n_cells and r.params["from_step"] == 500 and r.params["eps"] == 2.5
+    c = np.array([G.min_image(a.mean(axis=0) - b.mean(axis=0), s.L) for a, b in zip(r.cells, X1)])
+    assert np.abs(c).max() < 1e-6                                           # same cells, same shapes
+    assert np.allclose(r.cells[0] - r.cells[0].mean(axis=0), X1[0] - X1[0].mean(axis=0), atol=1e-6)
+    assert np.allclose(r.L, s.L) and len(r.fluid) > 0 and len(r.cytosol) > 0
+    # no plasma inside a cell, cytosol inside one: the shrunk cell holds less cytosol than an intact one
+    inside = np.zeros(len(r.fluid), bool)
+    per_cell = np.zeros(r.n_cells)
+    for k, X in enumerate(r.cells):
+        c0 = X.mean(axis=0)
+        d = G.min_image(r.fluid - c0, r.L)
+        inside |= G.points_in_mesh(c0 + d, X, r.template.faces) > 0.5
+        dc = G.min_image(r.cytosol - c0, r.L)
+        per_cell[k] = np.sum(G.points_in_mesh(c0 + dc, X, r.template.faces) > 0.5)
+    assert not inside.any() and per_cell.sum() == len(r.cytosol)
+    assert per_cell[0] < 0.7 * np.median(per_cell[1:])
+    first = S.refill_suspension(str(dump), fluid_density=1.0, step=0)
+    assert first.params["from_step"] == 0 and np.allclose(first.cells[0], X0[0], atol=1e-6)
+    files = S.write_suspension(r, str(tmp_path / "out"))
+    assert "variable cytosol index 1" in " ".join(open(files["vars"]).read().split())
+    sph = tmp_path / "dump.sphere"
+    _write_xu_dump(sph, [(0, X0[:, :400])], s.L)
+    with pytest.raises(ValueError):
+        S.refill_suspension(str(sph), fluid_density=1.0)

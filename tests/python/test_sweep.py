@@ -120,3 +120,59 @@ def test_short_real_run_and_analysis(tmp_path):
     assert os.path.exists(out / "one" / "analysis" / "snapshot.png")
     rep = sweep_report(str(out))
     assert len(rep["rows"]) == 1 and os.path.exists(out / "report" / "table.csv")
+
+
+def test_implicit_protocol_cases_and_variables(tmp_path):
+    """--protocol implicit: cells alone (no fluid), the gel deck, its own variables; --var checked against it."""
+    import argparse
+    out = tmp_path / "imp"
+    case = W.Case("tiny", "rbc", 0.1, 2.5, False, 12.0, "tiny")
+    cj = W.prepare_case(case, str(out), deck_opts={"fscale": "3", "nsteps": 40}, protocol="implicit")
+    assert cj["protocol"] == "implicit" and cj["deck_file"] == os.path.join("examples", "trends", "in.gel")
+    assert cj["n_fluid"] == 0 and cj["n_cytosol"] == 0 and cj["total_steps"] == 40
+    # only the variables in.gel declares: no fluid density, cytosol or phi of the suspension deck
+    assert cj["vars"]["fscale"] == "3" and cj["vars"]["eps"] == "2.5"
+    assert not {"cytosol", "sdpd_d0", "phi"} & set(cj["vars"])
+    assert "examples/trends/in.gel" in (out / "tiny" / "case.vars").read_text()
+    with pytest.raises(ValueError, match="unknown deck variable 'nrelax'"):
+        W.prepare_case(W.Case("t2", "rbc", 0.1, 0.0, False, 12.0, "t2"), str(out), deck_opts={"nrelax": 5},
+                       protocol="implicit")
+    with pytest.raises(ValueError, match="unknown protocol"):
+        W.prepare_case(case, str(out), protocol="explicit")
+    assert W._var_item("fscale=3") == ("fscale", "3")
+    for bad in ("fscale", "=3", "f scale=3", "fscale=", "fscale=3 4"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            W._var_item(bad)
+    ns = argparse.Namespace(reduced=True, phi=None, eps=None, box=None, replicas=1, only=None, nsteps=None,
+                            nrelax=None, dt=None, fsed=None, sed_scale=None, ndump=None, nimage=None,
+                            protocol="implicit", var=[("fscale", "2")])
+    cases, deck = W._cases_from_args(ns)
+    assert deck == dict(W.REDUCED_IMPLICIT_DECK, fscale="2") and len(cases) == 3
+    ns.var = [("nave", "5")]                       # a variable of in.suspension, not of in.gel
+    with pytest.raises(ValueError, match="--var nave: not a variable of examples/trends/in.gel"):
+        W._cases_from_args(ns)
+    ns.var, ns.sed_scale = [], 0.0
+    with pytest.raises(ValueError, match="--sed-scale has no meaning in the implicit protocol"):
+        W._cases_from_args(ns)
+
+
+@pytest.mark.skipif(_lmp_rbc() is None or W.missing_styles(), reason="no lmp_rbc (set USERRBC_LMP) or styles missing")
+def test_implicit_protocol_real_run_resumes(tmp_path):
+    """in.gel runs the cells alone, prints GEL_NUMBERS (friction of the Stokes drag), resumes from a restart."""
+    out = tmp_path / "imp"
+    case = W.Case("one", "rbc", 0.1, 2.5, False, 12.0, "one")
+    opts = dict(nsteps=30, ndump=10, nthermo=10, nrestart=20, fscale=2)
+    r = W.run_sweep([case], str(out), _lmp_rbc(), np_=2, analyse=False, deck_opts=opts, stream=io.StringIO(),
+                    protocol="implicit")
+    assert r["status"]["one"] == "ran", open(glob.glob(str(out / "one" / "log.lammps.*"))[0]).read()[-3000:]
+    cj = json.load(open(out / "one" / "case.json"))
+    n = cj["numbers"]
+    # gamma_v = 6 pi eta R/(Nv fscale), R = sqrt(A0/(4 pi)); one step = dt tau fscale seconds
+    R = (133 / (4 * 3.141592653589793)) ** 0.5
+    assert n["gamma_v"] == pytest.approx(6 * 3.141592653589793 * R / (500 * 2), rel=1e-5)
+    assert n["dt_s"] == pytest.approx(0.002 * 0.2803730522 * 2, rel=1e-4) and n["n_vertices"] == 1000
+    assert os.path.exists(out / "one" / "data.gel")
+    os.remove(out / "one" / "done")
+    r = W.run_sweep([case], str(out), _lmp_rbc(), np_=2, analyse=False, stream=io.StringIO(), protocol="implicit")
+    log1 = open(out / "one" / "log.lammps.1").read()
+    assert r["status"]["one"] == "ran" and "read_restart restart." in log1 and "USER-RBC gel run complete" in log1
