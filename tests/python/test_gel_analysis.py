@@ -192,3 +192,21 @@ def test_dump_round_trip(tmp_path, ball, images):
     assert P.percolation(Y, frames[0].L, 1.2).percolates(0) == (True, False, False)
     only = dumps.read_frames(str(d), steps={100})
     assert len(only) == 1 and only[0].step == 100
+
+
+def test_read_ave_time_vectors(tmp_path):
+    """fix ave/time mode vector files: one value per row, several values per row, a cut-off last output."""
+    from userrbc.gel.permeability import read_ave_time_vectors
+    p = tmp_path / "v.dat"
+    p.write_text("# Time-averaged data for fix x\n# TimeStep Number-of-rows\n# Row c_a\n"
+                 "100 3\n1 0.5\n2 1.5\n3 2.5\n200 3\n1 3\n2 4\n3 5\n300 3\n1 9\n")
+    s, v = read_ave_time_vectors(str(p))
+    assert s.tolist() == [100, 200] and v.tolist() == [[0.5, 1.5, 2.5], [3, 4, 5]]
+    q = tmp_path / "w.dat"
+    q.write_text("# TimeStep Number-of-rows\n10 2\n1 1 2\n2 3 4\n")
+    s, v = read_ave_time_vectors(str(q))
+    assert v.shape == (1, 2, 2) and v[0, 1, 1] == 4
+    r = tmp_path / "scalar.dat"
+    r.write_text("# TimeStep v_a v_b\n10 1 2\n20 3 4\n")
+    with pytest.raises(ValueError, match="vector mode"):
+        read_ave_time_vectors(str(r))

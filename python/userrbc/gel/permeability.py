@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["read_ave_time", "block_average", "pressure_gradient", "permeability", "permeability_from_file",
+__all__ = ["read_ave_time", "read_ave_time_vectors", "block_average", "pressure_gradient", "permeability", "permeability_from_file",
            "fit_k_l2"]
 
 
@@ -49,6 +49,32 @@ def read_ave_time(path) -> dict:
     if A.shape[1] != len(names):
         raise ValueError(f"{path}: {A.shape[1]} values per row for {len(names)} header names (vector mode?)")
     return {n: A[:, k] for k, n in enumerate(names)}
+
+
+def read_ave_time_vectors(path) -> tuple:
+    """A vector-mode ``fix ave/time`` output file (``# TimeStep Number-of-rows``, then per output a ``step nrows``
+    line and ``nrows`` lines ``index value [value ...]``): (steps, values), values of shape (n_outputs, nrows) for
+    one value per row, else (n_outputs, nrows, n_values)."""
+    steps, blocks = [], []
+    with open(path) as fh:
+        lines = [s.split() for s in (ln.strip() for ln in fh) if s and not s.startswith("#")]
+    i = 0
+    while i < len(lines):
+        w = lines[i]
+        if len(w) != 2:
+            raise ValueError(f"{path}: expected 'step nrows' at data line {i + 1}, got {' '.join(w)!r} "
+                             "(is it a fix ave/time file in vector mode?)")
+        step, n = int(float(w[0])), int(w[1])
+        rows = lines[i + 1:i + 1 + n]
+        if len(rows) < n:
+            break                                 # a file cut off by an interrupted run: keep the whole outputs
+        steps.append(step)
+        blocks.append([[float(v) for v in r[1:]] for r in rows])
+        i += 1 + n
+    if not steps:
+        raise ValueError(f"{path}: no complete output")
+    A = np.array(blocks)
+    return np.array(steps), (A[:, :, 0] if A.shape[2] == 1 else A)
 
 
 def block_average(x, n_blocks: int = 10, discard: float = 0.2) -> tuple:
