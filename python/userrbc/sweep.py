@@ -243,10 +243,12 @@ REDUCED_IMPLICIT_DECK = dict(nsteps=4300, ndump=430, nthermo=200, nrestart=2000)
 
 
 def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6, deck_opts=None,
-                 build_opts=None, protocol: str = "full") -> dict:
+                 build_opts=None, protocol: str = "full", from_gel=None) -> dict:
     """Build the suspension of ``case`` into ``out/<name>/`` (if not there yet): data.suspension, case.vars (the
     deck's variables) and case.json.  ``protocol`` (:data:`DECKS`): ``implicit`` builds the cells alone (no
-    fluid) for examples/trends/in.gel."""
+    fluid) for examples/trends/in.gel.  ``from_gel``: a sweep directory of the implicit protocol; the case's
+    cells are then those of the last frame of ``from_gel/<name>/dump.cells.0`` (a finished run), with fresh
+    fluid around them (stage 2 of the two-stage protocol, :func:`userrbc.suspension.refill_suspension`)."""
     from . import suspension as S
 
     if protocol not in DECKS:
@@ -262,8 +264,19 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
             return json.load(fh)
     bo = dict(build_opts or {})
     bo.update(case.build)
-    susp = S.build_suspension(box=case.box, phi=case.phi, kind=case.kind, fluid_density=fluid_density,
-                              eps=case.eps, seed=case.seed, gap=gap, cytosol=cytosol, static=case.static, **bo)
+    if from_gel is not None:
+        if protocol != "full":
+            raise ValueError("from_gel (stage 2 of the two-stage protocol) needs the full protocol")
+        g = os.path.join(from_gel, case.name)
+        if not os.path.exists(os.path.join(g, "done")):
+            raise ValueError(f"{g}: no finished gel run of case {case.name} (run the implicit protocol first)")
+        susp = S.refill_suspension(os.path.join(g, "dump.cells.0"), kind=case.kind, fluid_density=fluid_density,
+                                   eps=case.eps, cytosol=cytosol, seed=case.seed, static=case.static,
+                                   gel_case=os.path.abspath(g))
+    else:
+        susp = S.build_suspension(box=case.box, phi=case.phi, kind=case.kind, fluid_density=fluid_density,
+                                  eps=case.eps, seed=case.seed, gap=gap, cytosol=cytosol, static=case.static,
+                                  **bo)
     dopts = dict(deck_opts or {})
     dopts.update(case.deck)                    # per-case deck settings (a replica's noise seed)
     S.write_suspension(susp, d, deck=deck, **dopts)
@@ -414,12 +427,13 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
 
 
 def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_opts=None, build_opts=None,
-              analyse=True, stream=None, keep_going=True, dry_run=False, protocol="full") -> dict:
+              analyse=True, stream=None, keep_going=True, dry_run=False, protocol="full", from_gel=None) -> dict:
     """Build, run and analyse ``cases`` under ``out`` (module docstring)."""
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "sweep.json"), "w") as fh:
         json.dump({"cases": [c.as_dict() for c in cases], "lmp": lmp, "np": np_, "deck": deck_opts or {},
-                   "fluid_density": fluid_density, "protocol": protocol}, fh, indent=1)
+                   "fluid_density": fluid_density, "protocol": protocol,
+                   "from_gel": os.path.abspath(from_gel) if from_gel else None}, fh, indent=1)
     pr = Progress(len(cases), stream)
     status = {}
     for c in cases:
@@ -431,7 +445,7 @@ def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_o
             continue
         pr.show(c.name, note="building")
         prepare_case(c, out, fluid_density=fluid_density, deck_opts=deck_opts, build_opts=build_opts,
-                     protocol=protocol)
+                     protocol=protocol, from_gel=from_gel)
         if dry_run:
             status[c.name] = "built"
             pr.done += 1
@@ -529,6 +543,9 @@ def register_cli(subparsers) -> None:
                        help="full: cells in SDPD fluid under the sedimentation counter-force (in.suspension, "
                             "default); implicit: the cells alone under Stokes-matched Langevin friction "
                             "(examples/trends/in.gel; no fluid, no flow, no k)")
+        q.add_argument("--from-gel", default=None, metavar="DIR", dest="from_gel",
+                       help="stage 2 of the two-stage protocol: take every case's cells from the last frame of "
+                            "DIR/<case>/dump.cells.0 (a finished --protocol implicit sweep) and insert fresh fluid")
         q.add_argument("--var", action="append", default=[], type=_var_item, metavar="NAME=VALUE",
                        help="set any variable of the protocol's deck (repeatable), e.g. --var fscale=3")
         q.add_argument("--replicas", type=positive_int, default=1,
@@ -601,8 +618,12 @@ def _cli_run(a):
     if not a.dry_run and not (os.path.isfile(a.lmp) and os.access(a.lmp, os.X_OK)):
         raise ValueError(f"--lmp {a.lmp} is not an executable file")
     cases, deck = _cases_from_args(a)
+    if a.from_gel and a.protocol != "full":
+        raise ValueError("--from-gel inserts the fluid into a formed gel: it needs --protocol full")
+    if a.from_gel and not os.path.isdir(a.from_gel):
+        raise ValueError(f"--from-gel {a.from_gel}: no such sweep directory")
     r = run_sweep(cases, a.out, a.lmp, a.np, a.mpirun, a.fluid_density, deck_opts=deck,
-                  analyse=not a.no_analysis, dry_run=a.dry_run, protocol=a.protocol)
+                  analyse=not a.no_analysis, dry_run=a.dry_run, protocol=a.protocol, from_gel=a.from_gel)
     for k, v in r["status"].items():
         sys.stdout.write(f"{k}: {v}\n")
         if v == "FAILED":

@@ -176,3 +176,15 @@ def test_implicit_protocol_real_run_resumes(tmp_path):
     r = W.run_sweep([case], str(out), _lmp_rbc(), np_=2, analyse=False, stream=io.StringIO(), protocol="implicit")
     log1 = open(out / "one" / "log.lammps.1").read()
     assert r["status"]["one"] == "ran" and "read_restart restart." in log1 and "USER-RBC gel run complete" in log1
+    # stage 2: the formed gel's last frame with fresh fluid, run by the suspension deck
+    flow = tmp_path / "flow"
+    r = W.run_sweep([case], str(flow), _lmp_rbc(), np_=2, fluid_density=2.0, analyse=False, from_gel=str(out),
+                    deck_opts=dict(nsteps=20, nrelax=10, ndump=10, nave=10, nthermo=10, nrestart=20),
+                    stream=io.StringIO())
+    assert r["status"]["one"] == "ran", open(glob.glob(str(flow / "one" / "log.lammps.*"))[0]).read()[-3000:]
+    cf = json.load(open(flow / "one" / "case.json"))
+    assert cf["protocol"] == "full" and cf["n_fluid"] > 0 and cf["n_vertices"] == 1000
+    assert cf["builder"]["packing"]["step"] == 30 and cf["builder"]["packing"]["from_dump"].endswith("dump.cells.0")
+    assert "USER-RBC suspension run complete" in open(flow / "one" / "log.lammps.0").read()
+    with pytest.raises(ValueError, match="no finished gel run"):
+        W.prepare_case(W.Case("two", "rbc", 0.1, 2.5, False, 12.0, "two"), str(flow), from_gel=str(out))
