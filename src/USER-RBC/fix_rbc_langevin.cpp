@@ -158,7 +158,9 @@ void FixRBCLangevin::post_force(int /*vflag*/)
     const int cell = cells->cell_of(molecule[i]);
     if (cell < 0) continue;
     double *g = &noise[6 * i];
-    RBCRandom::gaussians(seed, RBCRandom::SALT_THERMOSTAT, step, tag[i], tag[i], 6, g);
+    // two counters per atom and step: (ID, ID) for xi, (0, ID) for zeta (no atom has ID 0)
+    RBCRandom::gaussian3_fast(seed, RBCRandom::SALT_THERMOSTAT, step, tag[i], tag[i], g);
+    RBCRandom::gaussian3_fast(seed, RBCRandom::SALT_THERMOSTAT, step, 0, tag[i], g + 3);
     cells->unwrap(i, y);
     for (int k = 0; k < 3; k++) y[k] -= cells->ref[3 * cell + k];
     double *b = &buf[(size_t) K * cell];
