@@ -210,3 +210,27 @@ def test_read_ave_time_vectors(tmp_path):
     r.write_text("# TimeStep v_a v_b\n10 1 2\n20 3 4\n")
     with pytest.raises(ValueError, match="vector mode"):
         read_ave_time_vectors(str(r))
+
+
+def test_paired_trends_cancel_the_packing_scatter():
+    """Replica r of every ε shares its packing: a small, consistent rise is resolved by the paired difference
+    although the replica intervals of the two ε overlap; a difference that changes sign is not."""
+    from userrbc.gel.analyse import paired_trends
+    from userrbc.gel.stats import t_interval
+    base = [6.5, 7.4, 7.0, 6.8]                                 # packing-to-packing scatter, 0.9 um
+    rows = []
+    for r, b in enumerate(base):
+        for e, dl, dk in ((0.0, 0.0, 0.0), (2.5, 0.2 + 0.01 * r, 0.1 * (-1) ** r), (4.4, 0.35, 0.3)):
+            rows.append({"group": "g", "eps": e, "replica": r, "mean_l": b + dl, "k": 1.0 + 0.3 * b + dk,
+                         "p_phi": float(e > 0)})
+    t = {(x["quantity"], x["eps_from"], x["eps_to"]): x for x in paired_trends(rows)}
+    l0, l1 = ([x["mean_l"] for x in rows if x["eps"] == e] for e in (0.0, 2.5))
+    a, b = t_interval(l0), t_interval(l1)
+    assert abs(a["mean"] - b["mean"]) < a["half_width"] + b["half_width"]       # unpaired: overlapping
+    assert t[("mean_l", 0.0, 2.5)]["sign"] == "+" and t[("mean_l", 0.0, 2.5)]["n_pairs"] == 4
+    assert t[("mean_l", 0.0, 2.5)]["diff"] == pytest.approx(0.215)
+    assert t[("k", 0.0, 2.5)]["sign"] == "0"                   # +0.1, -0.1, ...: no trend
+    assert t[("k", 0.0, 4.4)]["sign"] == "+" and t[("p_phi", 0.0, 4.4)]["sign"] == "+"
+    assert ("mean_l", 0.0, 4.4) in t                             # smallest against largest as well
+    rows = [x for x in rows if not (x["eps"] == 4.4 and x["replica"] > 0)]
+    assert {x["sign"] for x in paired_trends(rows) if x["eps_to"] == 4.4} == {""}   # one pair: no interval

@@ -289,6 +289,52 @@ def combine_replicas(rows) -> list:
     return out
 
 
+#: quantities whose change with ε :func:`paired_trends` reports
+TREND_QUANTITIES = ("mean_l", "k", "p_phi")
+TREND_COLUMNS = ["group", "quantity", "eps_from", "eps_to", "n_pairs", "diff", "ci95", "sign"]
+
+
+def paired_trends(rows) -> list:
+    """The change of ⟨l⟩, k and p_φ from one ε to another within each group, paired by replica: replica r of
+    every ε of a group starts from the same packing and noise seed (:func:`userrbc.sweep.replicate`), so the
+    difference is taken replica by replica and the packing's scatter cancels.  For every group and quantity:
+    each ε against the next, and the smallest against the largest; mean difference over the replicas both
+    have, its 95 % Student-t half-width, and ``sign`` = "+" or "-" when the interval excludes 0, "0" when it
+    does not, "" for fewer than 2 pairs.  ``rows``: the replica rows of report/replicas.csv."""
+    from .stats import t_interval
+
+    out = []
+    for g in sorted({r["group"] for r in rows}):
+        rr = [r for r in rows if r["group"] == g]
+        epss = sorted({float(r["eps"]) for r in rr})
+        pairs = list(zip(epss[:-1], epss[1:]))
+        if len(epss) > 2:
+            pairs.append((epss[0], epss[-1]))
+        for q in TREND_QUANTITIES:
+            def at(e):
+                d = {}
+                for r in rr:
+                    try:
+                        v = float(r.get(q, np.nan))
+                    except (TypeError, ValueError):
+                        continue
+                    if abs(float(r["eps"]) - e) < 1e-9 and np.isfinite(v):
+                        d[int(r["replica"])] = v
+                return d
+            for e0, e1 in pairs:
+                a, b = at(e0), at(e1)
+                common = sorted(set(a) & set(b))
+                ti = t_interval([b[k] - a[k] for k in common])
+                h = ti["half_width"]
+                if not np.isfinite(h):
+                    sign = ""
+                else:
+                    sign = "0" if abs(ti["mean"]) <= h else ("+" if ti["mean"] > 0 else "-")
+                out.append({"group": g, "quantity": q, "eps_from": e0, "eps_to": e1, "n_pairs": len(common),
+                            "diff": ti["mean"], "ci95": h, "sign": sign})
+    return out
+
+
 def _write_csv(path, rows, columns):
     with open(path, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=columns, extrasaction="ignore")
@@ -345,7 +391,9 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, **kw) -> dict:
     _write_csv(os.path.join(rep, "replicas.csv"), reps, REPLICA_COLUMNS)
     _write_csv(os.path.join(rep, "table.csv"), rows, TABLE_COLUMNS)
     fits = fit_groups(rows)
-    _dump_json({"rows": rows, "replicas": reps, "fits_k_A_plus_B_l2": fits,
+    trends = paired_trends(reps)
+    _write_csv(os.path.join(rep, "trends.csv"), trends, TREND_COLUMNS)
+    _dump_json({"rows": rows, "replicas": reps, "fits_k_A_plus_B_l2": fits, "trends_paired_by_replica": trends,
                 "notes": {"intervals": "<name>_ci95: 95 % Student-t half-width over independent replicas",
                           "errors": "sem_l, k_err, p_phi_sem: error of the replica mean (sd/sqrt(N)), or for one "
                                     "replica its within-run error (gel.stats.series_error)"}},
@@ -358,7 +406,7 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, **kw) -> dict:
             series = {f"eps = {e:g}": v for (gg, e), v in sorted(chords.items()) if gg == g}
             name = "pores_" + "".join(ch if ch.isalnum() else "_" for ch in g) + ".png"
             made[name] = plots.pore_distributions(series, os.path.join(rep, name), title=f"pore sizes, {g}")
-    return {"rows": rows, "replica_rows": reps, "fits": fits, "figures": made}
+    return {"rows": rows, "replica_rows": reps, "fits": fits, "trends": trends, "figures": made}
 
 
 def _newest_output(d):
