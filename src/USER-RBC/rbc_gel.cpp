@@ -337,3 +337,449 @@ double RBCGel::nematic(const std::vector<std::array<double, 3>> &axes)
   q = 1.5 * q / (double) axes.size() - 0.5 * Eigen::Matrix3d::Identity();
   return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(q, Eigen::EigenvaluesOnly).eigenvalues()(2);
 }
+
+/* ----------------------------------------------------------------------
+   pores (compute rbc/pores): python/userrbc/gel/pores.py, geometry.py
+------------------------------------------------------------------------- */
+
+std::vector<double> RBCGel::allgather(LAMMPS *lmp, const std::vector<double> &mine)
+{
+  const int nprocs = lmp->comm->nprocs;
+  const int n = (int) mine.size();
+  std::vector<int> counts(nprocs), displs(nprocs, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, lmp->world);
+  bigint total = 0;
+  for (int p = 0; p < nprocs; p++) {
+    displs[p] = (int) total;
+    total += counts[p];
+  }
+  if (total > MAXSMALLINT) lmp->error->all(FLERR, "USER-RBC: too much data to gather ({} values)", total);
+  std::vector<double> all(std::max<bigint>(total, 1));
+  std::vector<double> buf(mine);
+  if (buf.empty()) buf.push_back(0.0);
+  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, lmp->world);
+  all.resize(total);
+  return all;
+}
+
+void RBCGel::gather_mesh(LAMMPS *lmp, RBCCells *cells, int groupbit, const std::string &style, Mesh &m,
+                         bool faces_too)
+{
+  Atom *atom = lmp->atom;
+  Domain *domain = lmp->domain;
+  const double lo[3] = {domain->boxlo[0], domain->boxlo[1], domain->boxlo[2]};
+  const double L[3] = {domain->xprd, domain->yprd, domain->zprd};
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const tagint *molecule = atom->molecule;
+  const imageint *image = atom->image;
+  const int nlocal = atom->nlocal;
+  // vertices: (cell, tag, position) of the owned atoms, position = (x - lo) + image L as in the dump
+  std::vector<double> mine;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    const int c = cells->cell_of(molecule[i]);
+    if (c < 0) continue;
+    const imageint im = image[i];
+    const int ib[3] = {(int) (im & IMGMASK) - IMGMAX, (int) (im >> IMGBITS & IMGMASK) - IMGMAX,
+                       (int) (im >> IMG2BITS) - IMGMAX};
+    mine.push_back(c);
+    mine.push_back((double) atom->tag[i]);
+    for (int k = 0; k < 3; k++) mine.push_back((x[i][k] - lo[k]) + ib[k] * L[k]);
+  }
+  const std::vector<double> all = allgather(lmp, mine);
+  const size_t nv = all.size() / 5;
+  std::vector<size_t> order(nv);
+  std::iota(order.begin(), order.end(), (size_t) 0);
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return all[5 * a] != all[5 * b] ? all[5 * a] < all[5 * b] : all[5 * a + 1] < all[5 * b + 1];
+  });
+  const int nc = cells->ncells();
+  const bool same = m.tag.size() == nv;
+  m.x.resize(3 * nv);
+  m.vcell.resize(nv);
+  m.tag.resize(nv);
+  m.first.assign(nc + 1, 0);
+  bool changed = !same;
+  for (size_t r = 0; r < nv; r++) {
+    const double *a = &all[5 * order[r]];
+    const int c = (int) a[0];
+    const tagint t = (tagint) a[1];
+    if (m.vcell[r] != c || m.tag[r] != t) changed = true;
+    m.vcell[r] = c;
+    m.tag[r] = t;
+    m.first[c + 1]++;
+    for (int k = 0; k < 3; k++) m.x[3 * r + k] = a[2 + k];
+  }
+  for (int c = 0; c < nc; c++) m.first[c + 1] += m.first[c];
+  if (changed && !faces_too)
+    lmp->error->all(FLERR, "{}: the atoms of the group's cells changed since the faces were gathered", style);
+
+  if (faces_too) {
+    std::vector<double> fm;
+    const tagint *tag = atom->tag;
+    for (const RBCCells::FaceRef &f : cells->faces()) {
+      fm.push_back(f.cell);
+      fm.push_back((double) tag[f.i1]);
+      fm.push_back((double) tag[f.i2]);
+      fm.push_back((double) tag[f.i3]);
+    }
+    const std::vector<double> fa = allgather(lmp, fm);
+    const size_t nf = fa.size() / 4;
+    std::vector<std::array<double, 4>> fs(nf);
+    for (size_t f = 0; f < nf; f++) fs[f] = {fa[4 * f], fa[4 * f + 1], fa[4 * f + 2], fa[4 * f + 3]};
+    std::sort(fs.begin(), fs.end());
+    m.face.resize(nf);
+    m.fcell.resize(nf);
+    std::string msg;
+    for (size_t f = 0; f < nf && msg.empty(); f++) {
+      const int c = (int) fs[f][0];
+      m.fcell[f] = c;
+      for (int k = 0; k < 3; k++) {
+        const tagint t = (tagint) fs[f][1 + k];
+        auto b = m.tag.begin() + m.first[c], e = m.tag.begin() + m.first[c + 1];
+        auto it = std::lower_bound(b, e, t);
+        if (it == e || *it != t) {
+          msg = fmt::format("{}: atom {} of a face of molecule {} is not in the group", style, t, cells->molid[c]);
+          break;
+        }
+        m.face[f][k] = (int) (it - m.tag.begin());
+      }
+    }
+    if (!msg.empty()) lmp->error->all(FLERR, msg);
+  }
+  // every edge shorter than half a box edge in the unwrapped frame
+  for (size_t f = 0; f < m.face.size(); f++)
+    for (int e = 0; e < 3; e++) {
+      const int a = m.face[f][e], b = m.face[f][(e + 1) % 3];
+      for (int k = 0; k < 3; k++)
+        if (std::fabs(m.x[3 * a + k] - m.x[3 * b + k]) >= 0.5 * L[k])
+          lmp->error->all(FLERR,
+                          "{}: the edge {}-{} of molecule {} spans {} along {} in the unwrapped frame, more than half "
+                          "the box: its image flags do not make the cell contiguous, or the cell is too large",
+                          style, m.tag[a], m.tag[b], cells->molid[m.fcell[f]], std::fabs(m.x[3 * a + k] - m.x[3 * b + k]),
+                          "xyz"[k]);
+    }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void RBCGel::line_crossings(const Mesh &m, const double *L, const LineGrid &g, const std::vector<char> *want,
+                            std::vector<Crossing> &out)
+{
+  const int ax = g.axis, a = (ax + 1) % 3, b = (ax + 2) % 3;
+  const double Lu = L[a], Lv = L[b];
+  const double uhi = g.u0 + (g.nu - 1) * g.du, vhi = g.v0 + (g.nv - 1) * g.dv;
+  for (size_t f = 0; f < m.face.size(); f++) {
+    const int *id = m.face[f].data();
+    double U[3], W[3], A[3];
+    for (int r = 0; r < 3; r++) {
+      U[r] = m.x[3 * id[r] + a];
+      W[r] = m.x[3 * id[r] + b];
+      A[r] = m.x[3 * id[r] + ax];
+    }
+    const double umin = std::min(U[0], std::min(U[1], U[2])), umax = std::max(U[0], std::max(U[1], U[2]));
+    const double wmin = std::min(W[0], std::min(W[1], W[2])), wmax = std::max(W[0], std::max(W[1], W[2]));
+    // the periodic copies of the face that cover the grid (geometry._shift_ranges)
+    const long nlo_u = (long) std::ceil((g.u0 - umax) / Lu), nhi_u = (long) std::floor((uhi - umin) / Lu);
+    const long nlo_v = (long) std::ceil((g.v0 - wmax) / Lv), nhi_v = (long) std::floor((vhi - wmin) / Lv);
+    for (long su = nlo_u; su <= nhi_u; su++) {
+      const double shu = su * Lu;
+      double Uc[3] = {U[0] + shu, U[1] + shu, U[2] + shu};
+      const double cumin = std::min(Uc[0], std::min(Uc[1], Uc[2])), cumax = std::max(Uc[0], std::max(Uc[1], Uc[2]));
+      const long jlo = std::max((long) std::ceil((cumin - g.u0) / g.du), 0L);
+      const long jhi = std::min((long) std::floor((cumax - g.u0) / g.du), (long) g.nu - 1);
+      if (jhi < jlo) continue;
+      for (long sv = nlo_v; sv <= nhi_v; sv++) {
+        const double shv = sv * Lv;
+        double Wc[3] = {W[0] + shv, W[1] + shv, W[2] + shv};
+        const double cwmin = std::min(Wc[0], std::min(Wc[1], Wc[2]));
+        const double cwmax = std::max(Wc[0], std::max(Wc[1], Wc[2]));
+        const long klo = std::max((long) std::ceil((cwmin - g.v0) / g.dv), 0L);
+        const long khi = std::min((long) std::floor((cwmax - g.v0) / g.dv), (long) g.nv - 1);
+        for (long j = jlo; j <= jhi; j++)
+          for (long k = klo; k <= khi; k++) {
+            const int line = (int) (j * g.nv + k);
+            if (want && !(*want)[line]) continue;
+            double t;
+            int sign;
+            if (RBCGeom::axis_line_crossing(Uc, Wc, A, id, g.u0 + j * g.du, g.v0 + k * g.dv, t, sign))
+              out.push_back({line, t, sign});
+          }
+      }
+    }
+  }
+}
+
+int RBCGel::chords(std::vector<Crossing> &cr, int nlines, double La, const std::vector<char> *want,
+                   std::vector<Chord> &out)
+{
+  // by line, then by position modulo La (stable: geometry._sorted_crossings)
+  std::vector<double> tm(cr.size());
+  std::vector<long> depth0(nlines, 0);
+  std::vector<int> count(nlines + 1, 0);
+  for (size_t i = 0; i < cr.size(); i++) {
+    const double fl = std::floor(cr[i].t / La);
+    double w = cr[i].t - fl * La;
+    if (w >= La) w -= La;
+    tm[i] = w;
+    depth0[cr[i].line] -= cr[i].sign * (long) fl;
+    count[cr[i].line + 1]++;
+  }
+  for (int l = 0; l < nlines; l++) count[l + 1] += count[l];
+  std::vector<size_t> idx(cr.size());
+  {
+    std::vector<int> pos(count.begin(), count.end() - 1);
+    for (size_t i = 0; i < cr.size(); i++) idx[pos[cr[i].line]++] = i;
+  }
+  int bad = 0;
+  for (int l = 0; l < nlines; l++) {
+    if (want && !(*want)[l]) continue;
+    const int b = count[l], e = count[l + 1];
+    if (b == e) {
+      out.push_back({l, La, 0.0, true});
+      if (depth0[l] != 0) bad++;
+      continue;
+    }
+    std::stable_sort(idx.begin() + b, idx.begin() + e, [&](size_t p, size_t q) { return tm[p] < tm[q]; });
+    long dep = depth0[l], tot = 0;
+    bool neg = depth0[l] < 0;
+    for (int r = b; r < e; r++) {
+      const size_t i = idx[r];
+      dep += cr[i].sign;
+      tot += cr[i].sign;
+      neg = neg || dep < 0;
+      const double tn = (r == e - 1) ? tm[idx[b]] + La : tm[idx[r + 1]];
+      const double seg = tn - tm[i];
+      if (dep == 0 && seg > 0.0) out.push_back({l, seg, tm[i], false});
+    }
+    if (tot != 0 || neg) bad++;
+  }
+  return bad;
+}
+
+/* ---------------------------------------------------------------------- */
+
+RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distance_, double spacing) :
+    distance(distance_), ncellsampled(0)
+{
+  for (int k = 0; k < 3; k++) L[k] = L_[k];
+  const int nc = m.ncells();
+  auto wrap = [&](double v, int k) {
+    double w = v - std::floor(v / L[k]) * L[k];
+    return w >= L[k] ? w - L[k] : w;
+  };
+  // the longest edge of the first cell: the sampling step and the reach of the near faces
+  double emax = 1.0;
+  if (nc) {
+    emax = 0.0;
+    for (size_t f = 0; f < m.face.size(); f++) {
+      if (m.fcell[f] != 0) continue;
+      for (int e = 0; e < 3; e++) {
+        const double *p = &m.x[3 * m.face[f][e]], *q = &m.x[3 * m.face[f][(e + 1) % 3]];
+        const double d[3] = {p[0] - q[0], p[1] - q[1], p[2] - q[2]};
+        emax = std::max(emax, std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+      }
+    }
+  }
+  const int msub = std::max(1, (int) std::ceil(emax / spacing));
+  // near vertices: within distance + 2 emax of a vertex of another cell (periodic)
+  const size_t nv = m.vcell.size();
+  std::vector<char> near(nv, 0);
+  std::vector<double> wx(3 * nv);
+  for (size_t i = 0; i < nv; i++)
+    for (int k = 0; k < 3; k++) wx[3 * i + k] = wrap(m.x[3 * i + k], k);
+  auto pdist2 = [&](const double *p, const double *q) {
+    double s2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+      double d = std::fabs(p[k] - q[k]);
+      if (d > 0.5 * L[k]) d = L[k] - d;
+      s2 += d * d;
+    }
+    return s2;
+  };
+  if (nc > 1 && distance > 0.0) {
+    const double r = distance + 2.0 * emax;
+    int vb[3];
+    double vs[3];
+    for (int k = 0; k < 3; k++) {
+      vb[k] = std::max(1, std::min(256, (int) std::floor(L[k] / r)));
+      vs[k] = L[k] / vb[k];
+    }
+    std::vector<int> head((size_t) vb[0] * vb[1] * vb[2], -1), next(nv, -1);
+    std::vector<std::array<int, 3>> vbin(nv);
+    for (size_t i = 0; i < nv; i++) {
+      for (int k = 0; k < 3; k++) vbin[i][k] = std::min((int) (wx[3 * i + k] / vs[k]), vb[k] - 1);
+      const size_t h = ((size_t) vbin[i][0] * vb[1] + vbin[i][1]) * vb[2] + vbin[i][2];
+      next[i] = head[h];
+      head[h] = (int) i;
+    }
+    std::vector<int> offs[3];
+    for (int k = 0; k < 3; k++) {
+      if (vb[k] == 1) offs[k] = {0};
+      else if (vb[k] == 2) offs[k] = {0, 1};
+      else offs[k] = {-1, 0, 1};
+    }
+    const double r2 = r * r;
+    for (size_t i = 0; i < nv; i++)
+      for (int ox : offs[0])
+        for (int oy : offs[1])
+          for (int oz : offs[2]) {
+            const int bx = (vbin[i][0] + ox + vb[0]) % vb[0], by = (vbin[i][1] + oy + vb[1]) % vb[1],
+                      bz = (vbin[i][2] + oz + vb[2]) % vb[2];
+            for (int j = head[((size_t) bx * vb[1] + by) * vb[2] + bz]; j >= 0; j = next[j]) {
+              if ((size_t) j <= i || m.vcell[j] == m.vcell[i]) continue;
+              if (pdist2(&wx[3 * i], &wx[3 * j]) <= r2) near[i] = near[j] = 1;
+            }
+          }
+  }
+  // samples of the near faces, binned at >= distance / 2
+  std::vector<double> wts;
+  RBCGeom::triangle_sample_weights(msub, wts);
+  const size_t nw = wts.size() / 3;
+  std::vector<char> sampled(nc, 0);
+  std::vector<double> sx;
+  std::vector<int> sc;
+  for (size_t f = 0; f < m.face.size(); f++) {
+    const int *id = m.face[f].data();
+    if (!near[id[0]] && !near[id[1]] && !near[id[2]]) continue;
+    sampled[m.fcell[f]] = 1;
+    for (size_t w = 0; w < nw; w++) {
+      double p[3];
+      RBCGeom::triangle_point(&wts[3 * w], &m.x[3 * id[0]], &m.x[3 * id[1]], &m.x[3 * id[2]], p);
+      for (int k = 0; k < 3; k++) sx.push_back(wrap(p[k], k));
+      sc.push_back(m.fcell[f]);
+    }
+  }
+  for (int c = 0; c < nc; c++) ncellsampled += sampled[c];
+  const double half = 0.5 * distance;
+  for (int k = 0; k < 3; k++) {
+    nb[k] = half > 0.0 ? std::max(1, std::min(200, (int) std::floor(L[k] / half))) : 1;
+    s[k] = L[k] / nb[k];
+  }
+  const size_t nbins = (size_t) nb[0] * nb[1] * nb[2];
+  const size_t ns = sc.size();
+  std::vector<size_t> sbin(ns);
+  start.assign(nbins + 1, 0);
+  for (size_t p = 0; p < ns; p++) {
+    const int b3[3] = {bin(sx[3 * p], 0), bin(sx[3 * p + 1], 1), bin(sx[3 * p + 2], 2)};
+    sbin[p] = ((size_t) b3[0] * nb[1] + b3[1]) * nb[2] + b3[2];
+    start[sbin[p] + 1]++;
+  }
+  for (size_t b = 0; b < nbins; b++) start[b + 1] += start[b];
+  px.resize(3 * ns);
+  pcell.resize(ns);
+  {
+    std::vector<int> pos(start.begin(), start.end() - 1);
+    for (size_t p = 0; p < ns; p++) {
+      const int r = pos[sbin[p]]++;
+      for (int k = 0; k < 3; k++) px[3 * r + k] = sx[3 * p + k];
+      pcell[r] = sc[p];
+    }
+  }
+  // active bins: some sample in a bin within one bin (>= distance/2) of it
+  active.assign(nbins, 0);
+  for (int bx = 0; bx < nb[0]; bx++)
+    for (int by = 0; by < nb[1]; by++)
+      for (int bz = 0; bz < nb[2]; bz++) {
+        const size_t h = ((size_t) bx * nb[1] + by) * nb[2] + bz;
+        if (start[h + 1] == start[h]) continue;
+        for (int ox = -1; ox <= 1; ox++)
+          for (int oy = -1; oy <= 1; oy++)
+            for (int oz = -1; oz <= 1; oz++) {
+              const int cx = ((bx + ox) % nb[0] + nb[0]) % nb[0], cy = ((by + oy) % nb[1] + nb[1]) % nb[1],
+                        cz = ((bz + oz) % nb[2] + nb[2]) % nb[2];
+              active[((size_t) cx * nb[1] + cy) * nb[2] + cz] = 1;
+            }
+      }
+}
+
+int RBCGel::ContactGaps::bin(double x, int k) const
+{
+  return std::max(0, std::min((int) (x / s[k]), nb[k] - 1));
+}
+
+double RBCGel::ContactGaps::memory() const
+{
+  return (double) px.capacity() * sizeof(double) + (double) pcell.capacity() * sizeof(int) +
+      (double) start.capacity() * sizeof(int) + (double) active.capacity();
+}
+
+// the smallest squared periodic distance below bound2 from q (wrapped, in bin b) to a sample of a cell
+// other than skip (-1: any); cell = its cell, or -1 if none
+double RBCGel::ContactGaps::nearest(const double *q, const int *b, int skip, double bound2, int &cell) const
+{
+  cell = -1;
+  double best = bound2;
+  const double r = std::sqrt(bound2);
+  // at most 2 kk + 1 <= 15 bins per axis: r <= distance (1 + 1e-12) and bins >= distance / 2 give kk <= 3
+  int offs[3][16], noff[3];
+  double lb[3][16];
+  for (int k = 0; k < 3; k++) {
+    const int kk = std::min(7, (int) std::ceil(r / s[k]));
+    noff[k] = 0;
+    if (2 * kk + 1 >= nb[k]) {
+      for (int o = 0; o < nb[k] && o < 16; o++) {
+        offs[k][noff[k]] = o - b[k];
+        lb[k][noff[k]++] = 0.0;
+      }
+    } else {
+      const double f = q[k] - b[k] * s[k];    // position of q in its bin
+      for (int o = -kk; o <= kk; o++) {
+        double d = o > 0 ? o * s[k] - f : (o < 0 ? f - (o + 1) * s[k] : 0.0);
+        d = std::max(0.0, d - 1e-12 * L[k]);
+        offs[k][noff[k]] = o;
+        lb[k][noff[k]++] = d * d;
+      }
+    }
+  }
+  for (int ix = 0; ix < noff[0]; ix++) {
+    if (lb[0][ix] >= best) continue;
+    const int cx = ((b[0] + offs[0][ix]) % nb[0] + nb[0]) % nb[0];
+    for (int iy = 0; iy < noff[1]; iy++) {
+      if (lb[0][ix] + lb[1][iy] >= best) continue;
+      const int cy = ((b[1] + offs[1][iy]) % nb[1] + nb[1]) % nb[1];
+      for (int iz = 0; iz < noff[2]; iz++) {
+        if (lb[0][ix] + lb[1][iy] + lb[2][iz] >= best) continue;
+        const int cz = ((b[2] + offs[2][iz]) % nb[2] + nb[2]) % nb[2];
+        const size_t h = ((size_t) cx * nb[1] + cy) * nb[2] + cz;
+        for (int p = start[h]; p < start[h + 1]; p++) {
+          if (pcell[p] == skip) continue;
+          double s2 = 0.0;
+          for (int k = 0; k < 3; k++) {
+            double d = std::fabs(px[3 * p + k] - q[k]);
+            if (d > 0.5 * L[k]) d = L[k] - d;
+            s2 += d * d;
+          }
+          if (s2 < best) {
+            best = s2;
+            cell = pcell[p];
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+bool RBCGel::ContactGaps::contains(const double *q0) const
+{
+  if (ncellsampled < 2 || !(distance > 0.0)) return false;
+  double q[3];
+  int b[3];
+  for (int k = 0; k < 3; k++) {
+    double w = q0[k] - std::floor(q0[k] / L[k]) * L[k];
+    q[k] = w >= L[k] ? w - L[k] : w;
+    b[k] = bin(q[k], k);
+  }
+  if (!active[((size_t) b[0] * nb[1] + b[1]) * nb[2] + b[2]]) return false;
+  // the nearest sample (any cell) within distance/2, then the nearest of another cell within the rest
+  int c1, c2;
+  const double d1s = nearest(q, b, -1, 0.25 * distance * distance, c1);
+  if (c1 < 0) return false;
+  const double d1 = std::sqrt(d1s);
+  const double rest = distance - d1;
+  const double d2s = nearest(q, b, c1, rest * rest * (1.0 + 1e-12), c2);
+  if (c2 < 0) return false;
+  return d1 + std::sqrt(d2s) < distance;
+}

@@ -5,7 +5,9 @@
    Geometry of triangulated membranes, kept apart from any energy (as in
    Mirheo's membrane kernels): triangle normal, area and its gradient,
    signed volume of the tetrahedron (origin, face) and its gradient, the
-   signed dihedral angle between two faces and its gradient.
+   signed dihedral angle between two faces and its gradient; where a line
+   parallel to a box axis crosses a triangle, and sample points of a
+   triangle (compute rbc/pores).
 
    Mesh conventions (shared with the template generator, python/userrbc):
    - a face (i, j, k) is counter-clockwise seen from outside, i.e. the
@@ -182,6 +184,67 @@ namespace RBCGeom {
     Dihedral d;
     if (!dihedral_angle_gradient(x1, x2, x3, x4, d)) return 0.0;
     return std::atan2(d.sin_t, d.cos_t);
+  }
+
+
+  // ---------------------------------------------------------------- lines parallel to a box axis
+  //
+  // Where the line {(u, w) = (pu, pw)} parallel to a box axis crosses a triangle given by its
+  // transverse coordinates u[3], w[3] (the axes (axis+1) % 3 and (axis+2) % 3), its axial coordinates
+  // a[3] and global vertex ids id[3], by the definition of python/userrbc/gel/geometry.py
+  // (line_crossings): a 2D point-in-triangle test in the projection along the line with the top-left
+  // tie rule, so that a line through a shared edge or vertex of a closed surface is counted once.  The
+  // edge functions are computed with the endpoint of lower vertex id first (two triangles sharing an
+  // edge get exactly opposite values); a point on an edge belongs to the triangle for which that edge,
+  // counter-clockwise, has direction (du, dw) with dw > 0 or (dw = 0 and du < 0).  Triangles seen
+  // edge-on are skipped.  Returns false if the line misses, else the axial position t (barycentric
+  // interpolation of a) and the sign: +1 where the line enters the surface moving towards +axis (the
+  // outward normal has a negative axial component), -1 where it leaves.
+  template <class Id>
+  inline bool axis_line_crossing(const double *u, const double *w, const double *a, const Id *id, double pu,
+                                 double pw, double &t, int &sign)
+  {
+    const double D = (u[1] - u[0]) * (w[2] - w[0]) - (w[1] - w[0]) * (u[2] - u[0]);
+    if (!(D > 0.0) && !(D < 0.0)) return false;
+    const double sD = D > 0.0 ? 1.0 : -1.0;
+    static const int P[3] = {1, 2, 0}, Q[3] = {2, 0, 1};    // the edge opposite vertex r
+    double e[3];
+    for (int r = 0; r < 3; r++) {
+      const int p = P[r], q = Q[r];
+      const bool swap = id[p] > id[q];
+      const int ip = swap ? q : p, iq = swap ? p : q;
+      double ee = (u[iq] - u[ip]) * (pw - w[ip]) - (w[iq] - w[ip]) * (pu - u[ip]);
+      if (swap) ee = -ee;    // the edge function of the directed edge p -> q
+      const double eo = sD * ee;
+      const double du = sD * (u[q] - u[p]), dw = sD * (w[q] - w[p]);
+      const bool owned = dw > 0.0 || (dw == 0.0 && du < 0.0);
+      if (!(eo > 0.0 || (eo == 0.0 && owned))) return false;
+      e[r] = ee;
+    }
+    const double s = e[0] + e[1] + e[2];
+    t = (e[0] / s) * a[0] + (e[1] / s) * a[1] + (e[2] / s) * a[2];
+    sign = D > 0.0 ? -1 : 1;
+    return true;
+  }
+
+  // ---------------------------------------------------------------- sampling a triangle
+  //
+  // barycentric weights of the points of a triangle on the lattice of step 1/m along its edges,
+  // (m - i - j, i, j)/m for i = 0..m, j = 0..m-i, appended to w (3 per point; (m+1)(m+2)/2 points): at
+  // spacing <= gap_spacing when m = ceil(longest edge / gap_spacing) (python/userrbc/gel/pores.py)
+  template <class Vec> inline void triangle_sample_weights(int m, Vec &w)
+  {
+    for (int i = 0; i <= m; i++)
+      for (int j = 0; j <= m - i; j++) {
+        w.push_back(((double) m - (double) (i + j)) / m);
+        w.push_back((double) i / m);
+        w.push_back((double) j / m);
+      }
+  }
+  // the point of weights b of the triangle (x1, x2, x3)
+  inline void triangle_point(const double *b, const double *x1, const double *x2, const double *x3, double *p)
+  {
+    for (int k = 0; k < 3; k++) p[k] = b[0] * x1[k] + b[1] * x2[k] + b[2] * x3[k];
   }
 
 }    // namespace RBCGeom
