@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
-"""The in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure) equals the Python analysis
-(userrbc.gel.shape, .percolation, .structure) on the same frame: a suspension built by the sweep's builder
-(16 um box, phi = 0.25, cells 0.6 um apart, so they touch and form clusters), run 0 under mpirun -np N.
-Shape and S(q) to 1e-10, cluster and contact counts identical.
+"""The in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure, rbc/pores) equals the Python
+analysis (userrbc.gel.shape, .percolation, .structure, .pores) on the same frame: a suspension built by the
+sweep's builder (16 um box, phi = 0.25, cells 0.6 um apart, so they touch and form clusters), run 0 under
+mpirun -np N, and a constructed rouleau (insitu_stack.in).  Shape, S(q) and the chord lengths (means, void
+and gap fractions) to 1e-10, cluster, contact, chord, spanning-line and histogram counts identical.
 
     check_insitu.py <lmp> <np> [mpirun]
 """
@@ -19,12 +20,14 @@ sys.path.insert(0, os.path.join(ROOT, "python"))
 from userrbc.gel import contact as C          # noqa: E402
 from userrbc.gel import dumps as D            # noqa: E402
 from userrbc.gel import percolation as P      # noqa: E402
+from userrbc.gel import pores as PO           # noqa: E402
 from userrbc.gel import shape as SH           # noqa: E402
 from userrbc.gel import structure as ST       # noqa: E402
 
 lmp, nproc = os.path.abspath(sys.argv[1]), int(sys.argv[2])
 mpirun = sys.argv[3] if len(sys.argv) > 3 else "mpirun"
 EPS, SIGMA, RC, GRID = 2.5, 0.6, 1.2, 32
+NSLICES, NLINES, PBINS, PHMAX = 10, 100, 40, 20.0
 failures = []
 
 
@@ -53,7 +56,8 @@ def frame(d, setup):
     cmd = [mpirun, "-np", str(nproc), lmp, "-in", os.path.join(here, "in.insitu"),
            "-var", "setup", os.path.join(here, setup), "-var", "rbc_root", ROOT,
            "-var", "data", "data.suspension", "-var", "grid", str(GRID), "-var", "eps", str(EPS),
-           "-var", "sigma", str(SIGMA), "-var", "rc", str(RC), "-log", "log.insitu", "-screen", "none"]
+           "-var", "sigma", str(SIGMA), "-var", "rc", str(RC), "-var", "nslices", str(NSLICES),
+           "-var", "nlines", str(NLINES), "-var", "pbins", str(PBINS), "-var", "phmax", str(PHMAX), "-log", "log.insitu", "-screen", "none"]
     r = subprocess.run(cmd, capture_output=True, text=True, cwd=d, timeout=600)
     if r.returncode:
         log = open(os.path.join(d, "log.insitu")).read() if os.path.exists(os.path.join(d, "log.insitu")) else ""
@@ -121,6 +125,38 @@ def frame(d, setup):
         check(close(sq[good, 1], S[good]), f"S(q) to 1e-10 (max |S| {np.nanmax(S):.4g})")
         ipk = np.nonzero(good & (q > 0))[0][np.argmax(S[good & (q > 0)])]
         check(abs(sv[0] - q[ipk]) < 1e-12 and sv[2] == len(Praw), f"peak q = {sv[0]:.6g}, {int(sv[2])} vertices")
+
+    # ---- compute rbc/pores against userrbc.gel.pores (with the default contact gaps, and without)
+    for tag, gap in (("pores", None), ("pores0", 0.0)):
+        smp = PO.pore_chords(X, F, L, n_slices=NSLICES, n_lines=NLINES, gap=gap)
+        sm = PO.summarise([smp])
+        pv = read_ave(os.path.join(d, f"{tag}_vector.txt"))[:, 0]
+        ph = read_ave(os.path.join(d, f"{tag}_hist.txt"))
+        fin = smp.length[~smp.spanning]
+        edges = np.arange(PBINS + 1) * (PHMAX / PBINS)
+        cnt, _ = np.histogram(fin, bins=edges)
+        nan0 = lambda v: 0.0 if not np.isfinite(v) else v          # noqa: E731
+        counts = [sm["n_chords"], sm["n_spanning"], sm["n_lines"], sm["n_gap_chords"], sm["n_cut_chords"],
+                  sm["bad_lines"], int(np.sum(fin > edges[-1]))]
+        got = [pv[1], pv[2], pv[3], pv[9], pv[10], pv[15], pv[17]]
+        label = f"rbc/pores ({'gap %.4g' % sm['gap_distance'] if sm['gap_distance'] > 0 else 'no gaps'})"
+        check(np.array_equal(np.array(got, float), np.array(counts, float)),
+              f"{label}: chords, spanning lines, lines, gap and cut chords, bad lines, beyond hmax identical:\n"
+              f"      {[int(v) for v in got]}\n      {counts}")
+        lengths = [nan0(sm["mean_l"]), sum(s.void_length for s in [smp]), sm["cauchy_l"], sm["spanning_fraction"],
+                   sm["void_line_fraction"], sm["gap_line_fraction"], nan0(sm["mean_l_x"]), nan0(sm["mean_l_y"]),
+                   nan0(sm["mean_l_with_spanning"]), nan0(sm["std_l"]), sm["gap_distance"]]
+        gotl = [pv[0], pv[4], pv[5], pv[6], pv[7], pv[8], pv[11], pv[12], pv[13], pv[14], pv[16]]
+        rel = [abs(a - b) / max(abs(b), 1e-300) if b else abs(a) for a, b in zip(gotl, lengths)]
+        check(max(rel) <= 1e-10, f"{label}: <l> {pv[0]:.12g} (Python {lengths[0]:.12g}), void length, Cauchy, "
+                                 f"fractions, <l>_x, <l>_y, std to 1e-10 relative (max {max(rel):.2g})")
+        check(ph.shape == (PBINS, 3) and np.array_equal(ph[:, 2], cnt.astype(float)),
+              f"{label}: histogram counts identical ({int(ph[:, 2].sum())} chords in {PBINS} bins)")
+        if ph.shape == (PBINS, 3) and cnt.sum():
+            e, dens = PO.histogram(fin, bins=edges)
+            check(close(ph[:, 1], dens) and close(ph[:, 0], 0.5 * (edges[1:] + edges[:-1])),
+                  f"{label}: histogram density and bin centres to 1e-10")
+        info[tag] = sm
     return info
 
 
@@ -136,9 +172,16 @@ with tempfile.TemporaryDirectory() as d:
     # constructed: a rouleau of 4 wrapping z, a rim-to-rim pair, a lone cell (insitu_stack.in)
     info = frame(d, "insitu_stack.in")
     check(info["sizes"] == [4, 2, 1] and info["percolates"] == (False, False, True) and info["wrap_dimension"] == 1,
-          f"constructed frame: clusters 4, 2, 1, the rouleau wraps z only ({info})")
+          f"constructed frame: clusters 4, 2, 1, the rouleau wraps z only "
+          f"({ {k: v for k, v in info.items() if not k.startswith('pores')} })")
     check(info["face_to_face_pairs"] == 4 and info["max_rouleau_size"] == 4,
           "constructed frame: 4 face-to-face pairs (the periodic one included), one rouleau of 4")
+    # the discs of the rouleau and the rim-to-rim pair are 0.6 um apart, below the gap distance 0.747 um: the
+    # space between their rims is a contact gap, not a pore
+    g, g0 = info["pores"], info["pores0"]
+    check(g["n_gap_chords"] > 0 and g["gap_line_fraction"] > 0 and g["void_line_fraction"] < g0["void_line_fraction"],
+          f"constructed frame: the rim gaps are not pores ({g['n_gap_chords']} chords entirely in gaps, "
+          f"{g['n_cut_chords']} cut, gap line fraction {g['gap_line_fraction']:.4g})")
 
 if failures:
     sys.exit(f"{len(failures)} check(s) failed: " + "; ".join(f.splitlines()[0] for f in failures))
