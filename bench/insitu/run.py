@@ -39,7 +39,7 @@ cmd = ["mpirun", "-np", str(a.np), os.path.abspath(a.lmp), "-in", os.path.join(R
        "-log", "log.insitu_cost"]
 t0 = time.time()
 p = None if a.parse_only else subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-phase, total_runs, runs_done = "set-up", 7, 0
+phase, total_runs, runs_done = "set-up", 8, 0
 for line in (p.stdout if p else []):
     if line.startswith("Loop time"):
         runs_done += 1
@@ -65,7 +65,9 @@ base_lo = min(loops["baseline"][0], loops["baseline_again"][0])
 natoms = loops["baseline"][2]
 step = base / a.ncost
 rows = []
-for name in ("rbc/shape", "rbc/clusters", "rbc/structure"):
+for name in ("rbc/shape", "rbc/clusters", "rbc/structure", "rbc/pores"):
+    if name not in loops:          # a log of the deck before compute rbc/pores
+        continue
     cost = (loops[name][0] - base) / a.ncost
     hi = (loops[name][0] - base_lo) / a.ncost        # against the faster baseline: an upper bound
     rows.append({"compute": name, "cost_per_evaluation_s": cost, "fraction_every": cost / (a.every * step),
@@ -86,7 +88,7 @@ for r in rows:
     lines.append(f"| {r['compute']} | {r['cost_per_evaluation_s']:.4f} | {100 * r['fraction_every']:.3f} % | "
                  f"{100 * r['fraction_every_upper']:.3f} % |")
 res["total_fraction_every_upper"] = sum(r["fraction_every_upper"] for r in rows)
-lines += [f"| all three | {sum(r['cost_per_evaluation_s'] for r in rows):.4f} | "
+lines += [f"| all {len(rows)} | {sum(r['cost_per_evaluation_s'] for r in rows):.4f} | "
           f"{100 * res['total_fraction_every']:.3f} % | {100 * res['total_fraction_every_upper']:.3f} % "
           "(target <= 5 %) |", "",
           f"In-situ outputs written by the 100-step production: {', '.join(res['outputs'])}."]

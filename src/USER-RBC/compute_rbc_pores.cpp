@@ -104,7 +104,7 @@ ComputeRBCPores::ComputeRBCPores(LAMMPS *_lmp, int narg, char **arg) :
   // the histogram: bins of 0.25 up to the largest box edge unless given (a chord is at most a box edge)
   if (!domain->box_exist) error->all(FLERR, "{} needs a simulation box", STYLE);
   const double lmax = std::max(domain->xprd, std::max(domain->yprd, domain->zprd));
-  if (hmax <= 0.0) hmax = nbins ? lmax : 0.25 * std::ceil(lmax / 0.25);
+  if (hmax <= 0.0) hmax = 0.25 * std::ceil(lmax / 0.25);
   if (nbins == 0) nbins = std::max(1, (int) std::lround(hmax / 0.25));
   array_flag = 1;
   size_array_rows = nbins;
