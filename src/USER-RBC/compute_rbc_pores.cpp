@@ -206,9 +206,15 @@ void ComputeRBCPores::evaluate()
         p[1 - d] = pos;
         p[2] = zz;
         long jb = 0;
+        long same = -1;    // the next 'same' points are classified as the last one computed
+        bool in = false;
         for (long j = 0; j < m; j++) {
-          p[d] = k.start + (j + 0.5) * h;
-          const bool in = !gaps->empty() && gaps->contains(p);
+          if (same > 0) {
+            same--;
+          } else {
+            p[d] = k.start + (j + 0.5) * h;
+            same = gaps->empty() ? m : gaps->classify(p, h, in);
+          }
           if (in) glen += h;
           if (!in && prev_gap) jb = j;
           if (!in && j == m - 1) {

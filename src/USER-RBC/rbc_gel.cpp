@@ -22,7 +22,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <deque>
+#include <limits>
 #include <numeric>
 #include <set>
 #include <unordered_map>
@@ -652,23 +654,26 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
     }
   }
   for (int c = 0; c < nc; c++) ncellsampled += sampled[c];
-  const double half = 0.5 * distance;
+  // bins of >= distance/4 (at most 128 per edge) for the nearest-sample searches, sorted by cell inside a
+  // bin (the samples are generated in cell order: a stable counting sort by bin keeps it)
+  reach = distance;
   for (int k = 0; k < 3; k++) {
-    nb[k] = half > 0.0 ? std::max(1, std::min(200, (int) std::floor(L[k] / half))) : 1;
+    nb[k] = distance > 0.0 ? std::max(1, std::min(128, (int) std::floor(L[k] / (0.25 * distance)))) : 1;
     s[k] = L[k] / nb[k];
   }
+  smin = std::min(s[0], std::min(s[1], s[2]));
   const size_t nbins = (size_t) nb[0] * nb[1] * nb[2];
   const size_t ns = sc.size();
   std::vector<size_t> sbin(ns);
   start.assign(nbins + 1, 0);
   for (size_t p = 0; p < ns; p++) {
-    const int b3[3] = {bin(sx[3 * p], 0), bin(sx[3 * p + 1], 1), bin(sx[3 * p + 2], 2)};
-    sbin[p] = ((size_t) b3[0] * nb[1] + b3[1]) * nb[2] + b3[2];
+    sbin[p] = ((size_t) bin(sx[3 * p], 0) * nb[1] + bin(sx[3 * p + 1], 1)) * nb[2] + bin(sx[3 * p + 2], 2);
     start[sbin[p] + 1]++;
   }
   for (size_t b = 0; b < nbins; b++) start[b + 1] += start[b];
   px.resize(3 * ns);
   pcell.resize(ns);
+  runend.resize(ns);
   {
     std::vector<int> pos(start.begin(), start.end() - 1);
     for (size_t p = 0; p < ns; p++) {
@@ -677,21 +682,69 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
       pcell[r] = sc[p];
     }
   }
-  // active bins: some sample in a bin within one bin (>= distance/2) of it
-  active.assign(nbins, 0);
-  for (int bx = 0; bx < nb[0]; bx++)
-    for (int by = 0; by < nb[1]; by++)
-      for (int bz = 0; bz < nb[2]; bz++) {
-        const size_t h = ((size_t) bx * nb[1] + by) * nb[2] + bz;
-        if (start[h + 1] == start[h]) continue;
-        for (int ox = -1; ox <= 1; ox++)
-          for (int oy = -1; oy <= 1; oy++)
-            for (int oz = -1; oz <= 1; oz++) {
-              const int cx = ((bx + ox) % nb[0] + nb[0]) % nb[0], cy = ((by + oy) % nb[1] + nb[1]) % nb[1],
-                        cz = ((bz + oz) % nb[2] + nb[2]) % nb[2];
-              active[((size_t) cx * nb[1] + cy) * nb[2] + cz] = 1;
-            }
+  for (size_t b = 0; b < nbins; b++)
+    for (int r = start[b + 1]; r-- > start[b];)
+      runend[r] = (r + 1 < start[b + 1] && pcell[r + 1] == pcell[r]) ? runend[r + 1] : r + 1;
+  // Chebyshev distance in bins to the nearest bin with samples, up to chebmax (beyond: chebmax + 1), by
+  // repeated dilation; a point of a bin at Chebyshev distance c is at least (c - 1) smin from every sample
+  chebmax = std::min(250, (int) std::ceil(reach / smin) + 2);
+  cheb.assign(nbins, (unsigned char) (chebmax + 1));
+  {
+    std::vector<char> reached(nbins, 0), tmp(nbins);
+    for (size_t b = 0; b < nbins; b++)
+      if (start[b + 1] > start[b]) {
+        reached[b] = 1;
+        cheb[b] = 0;
       }
+    for (int it = 1; it <= chebmax; it++) {
+      // dilate by one bin along x, y, z in turn (27-neighbourhood), periodic
+      for (int k = 0; k < 3; k++) {
+        if (nb[k] == 1) continue;
+        const size_t stride = k == 0 ? (size_t) nb[1] * nb[2] : (k == 1 ? (size_t) nb[2] : 1);
+        tmp = reached;
+        for (size_t h = 0; h < nbins; h++) {
+          if (!reached[h]) continue;
+          const int i = (int) ((h / stride) % nb[k]);
+          const size_t up = i + 1 < nb[k] ? h + stride : h - (size_t) (nb[k] - 1) * stride;
+          const size_t dn = i > 0 ? h - stride : h + (size_t) (nb[k] - 1) * stride;
+          tmp[up] = tmp[dn] = 1;
+        }
+        reached.swap(tmp);
+      }
+      for (size_t b = 0; b < nbins; b++)
+        if (reached[b] && cheb[b] > it) cheb[b] = (unsigned char) it;
+    }
+  }
+  // the searches reach at most 1.5 distance: the bin offsets within it, by increasing lower bound
+  const double rmax = 1.5 * distance * (1.0 + 1e-9);
+  int kk[3];
+  sorted_search = true;
+  for (int k = 0; k < 3; k++) {
+    kk[k] = (int) std::ceil(rmax / s[k]);
+    if (2 * kk[k] + 1 > nb[k]) sorted_search = false;
+  }
+  if (sorted_search) {
+    std::vector<std::pair<double, std::array<int, 3>>> lst;
+    for (int ox = -kk[0]; ox <= kk[0]; ox++)
+      for (int oy = -kk[1]; oy <= kk[1]; oy++)
+        for (int oz = -kk[2]; oz <= kk[2]; oz++) {
+          const int o[3] = {ox, oy, oz};
+          double lb = 0.0;
+          for (int k = 0; k < 3; k++) {
+            const double d = std::max(std::abs(o[k]) - 1, 0) * s[k];
+            lb += d * d;
+          }
+          if (lb < rmax * rmax) lst.push_back({lb, {ox, oy, oz}});
+        }
+    std::stable_sort(lst.begin(), lst.end(),
+                     [](const std::pair<double, std::array<int, 3>> &a, const std::pair<double, std::array<int, 3>> &b) {
+                       return a.first < b.first;
+                     });
+    for (const auto &e : lst) {
+      offs.push_back(e.second);
+      offlb.push_back(e.first * (1.0 - 1e-12));
+    }
+  }
 }
 
 int RBCGel::ContactGaps::bin(double x, int k) const
@@ -701,8 +754,9 @@ int RBCGel::ContactGaps::bin(double x, int k) const
 
 double RBCGel::ContactGaps::memory() const
 {
-  return (double) px.capacity() * sizeof(double) + (double) pcell.capacity() * sizeof(int) +
-      (double) start.capacity() * sizeof(int) + (double) active.capacity();
+  return (double) px.capacity() * sizeof(double) + (double) (pcell.capacity() + runend.capacity()) * sizeof(int) +
+      (double) start.capacity() * sizeof(int) + (double) cheb.capacity() +
+      (double) offs.capacity() * (3 * sizeof(int) + sizeof(double));
 }
 
 // the smallest squared periodic distance below bound2 from q (wrapped, in bin b) to a sample of a cell
@@ -711,60 +765,55 @@ double RBCGel::ContactGaps::nearest(const double *q, const int *b, int skip, dou
 {
   cell = -1;
   double best = bound2;
-  const double r = std::sqrt(bound2);
-  // at most 2 kk + 1 <= 15 bins per axis: r <= distance (1 + 1e-12) and bins >= distance / 2 give kk <= 3
-  int offs[3][16], noff[3];
-  double lb[3][16];
-  for (int k = 0; k < 3; k++) {
-    const int kk = std::min(7, (int) std::ceil(r / s[k]));
-    noff[k] = 0;
-    if (2 * kk + 1 >= nb[k]) {
-      for (int o = 0; o < nb[k] && o < 16; o++) {
-        offs[k][noff[k]] = o - b[k];
-        lb[k][noff[k]++] = 0.0;
+  auto scan = [&](size_t h) {
+    for (int p = start[h]; p < start[h + 1]; p++) {
+      if (pcell[p] == skip) {
+        p = runend[p] - 1;
+        continue;
       }
-    } else {
-      const double f = q[k] - b[k] * s[k];    // position of q in its bin
-      for (int o = -kk; o <= kk; o++) {
-        double d = o > 0 ? o * s[k] - f : (o < 0 ? f - (o + 1) * s[k] : 0.0);
-        d = std::max(0.0, d - 1e-12 * L[k]);
-        offs[k][noff[k]] = o;
-        lb[k][noff[k]++] = d * d;
+      double s2 = 0.0;
+      for (int k = 0; k < 3; k++) {
+        double d = std::fabs(px[3 * p + k] - q[k]);
+        if (d > 0.5 * L[k]) d = L[k] - d;
+        s2 += d * d;
+      }
+      if (s2 < best) {
+        best = s2;
+        cell = pcell[p];
       }
     }
-  }
-  for (int ix = 0; ix < noff[0]; ix++) {
-    if (lb[0][ix] >= best) continue;
-    const int cx = ((b[0] + offs[0][ix]) % nb[0] + nb[0]) % nb[0];
-    for (int iy = 0; iy < noff[1]; iy++) {
-      if (lb[0][ix] + lb[1][iy] >= best) continue;
-      const int cy = ((b[1] + offs[1][iy]) % nb[1] + nb[1]) % nb[1];
-      for (int iz = 0; iz < noff[2]; iz++) {
-        if (lb[0][ix] + lb[1][iy] + lb[2][iz] >= best) continue;
-        const int cz = ((b[2] + offs[2][iz]) % nb[2] + nb[2]) % nb[2];
-        const size_t h = ((size_t) cx * nb[1] + cy) * nb[2] + cz;
-        for (int p = start[h]; p < start[h + 1]; p++) {
-          if (pcell[p] == skip) continue;
-          double s2 = 0.0;
-          for (int k = 0; k < 3; k++) {
-            double d = std::fabs(px[3 * p + k] - q[k]);
-            if (d > 0.5 * L[k]) d = L[k] - d;
-            s2 += d * d;
-          }
-          if (s2 < best) {
-            best = s2;
-            cell = pcell[p];
-          }
-        }
+  };
+  if (sorted_search) {
+    // offsets by increasing lower bound: stop at the first that cannot hold a closer sample
+    double f[3];
+    for (int k = 0; k < 3; k++) f[k] = q[k] - b[k] * s[k];    // position of q in its bin
+    for (size_t i = 0; i < offs.size(); i++) {
+      if (offlb[i] >= best) break;
+      const int *o = offs[i].data();
+      double lb = 0.0;
+      for (int k = 0; k < 3; k++) {
+        const double d = o[k] > 0 ? o[k] * s[k] - f[k] : (o[k] < 0 ? f[k] - (o[k] + 1) * s[k] : 0.0);
+        if (d > 0.0) lb += d * d;
       }
+      if (lb * (1.0 - 1e-12) >= best) continue;
+      const int cx = (b[0] + o[0] + nb[0]) % nb[0], cy = (b[1] + o[1] + nb[1]) % nb[1], cz = (b[2] + o[2] + nb[2]) % nb[2];
+      scan(((size_t) cx * nb[1] + cy) * nb[2] + cz);
     }
+    return best;
   }
+  // a box of a few bins along some edge: every bin
+  for (int cx = 0; cx < nb[0]; cx++)
+    for (int cy = 0; cy < nb[1]; cy++)
+      for (int cz = 0; cz < nb[2]; cz++) scan(((size_t) cx * nb[1] + cy) * nb[2] + cz);
   return best;
 }
 
-bool RBCGel::ContactGaps::contains(const double *q0) const
+long RBCGel::ContactGaps::classify(const double *q0, double h, bool &in) const
 {
-  if (ncellsampled < 2 || !(distance > 0.0)) return false;
+  in = false;
+  if (ncellsampled < 2 || !(distance > 0.0)) return std::numeric_limits<long>::max() / 4;
+  const double margin = 1e-9 * std::max(1.0, distance), half = 0.5 * distance;
+  auto steps = [&](double room) { return room > 0.0 ? (long) std::floor(room / h) : 0L; };
   double q[3];
   int b[3];
   for (int k = 0; k < 3; k++) {
@@ -772,14 +821,23 @@ bool RBCGel::ContactGaps::contains(const double *q0) const
     q[k] = w >= L[k] ? w - L[k] : w;
     b[k] = bin(q[k], k);
   }
-  if (!active[((size_t) b[0] * nb[1] + b[1]) * nb[2] + b[2]]) return false;
-  // the nearest sample (any cell) within distance/2, then the nearest of another cell within the rest
+  // far from every sample: d1 >= (c - 1) smin >= distance/2 here, and at the next points within the excess
+  const int c = cheb[((size_t) b[0] * nb[1] + b[1]) * nb[2] + b[2]];
+  const double lbd = c >= 1 ? (c - 1) * smin * (1.0 - 1e-12) : 0.0;
+  if (lbd >= half) return steps(lbd - half - margin);
   int c1, c2;
-  const double d1s = nearest(q, b, -1, 0.25 * distance * distance, c1);
-  if (c1 < 0) return false;
+  const double d1s = nearest(q, b, -1, reach * reach, c1);
+  if (c1 < 0) return steps(reach - half - margin);
   const double d1 = std::sqrt(d1s);
-  const double rest = distance - d1;
-  const double d2s = nearest(q, b, c1, rest * rest * (1.0 + 1e-12), c2);
-  if (c2 < 0) return false;
-  return d1 + std::sqrt(d2s) < distance;
+  // d1 >= distance/2: d1 + d2 >= distance (pores.ContactGaps.nearest_two examines only d1 < distance/2)
+  if (d1 >= half) return steps(d1 - half - margin);
+  // the nearest sample of another cell, looked for up to distance/4 beyond the gap rule's reach
+  const double r2 = distance - d1 + 0.25 * distance;
+  const double d2s = nearest(q, b, c1, r2 * r2, c2);
+  const double f = c2 < 0 ? d1 + r2 : d1 + std::sqrt(d2s);
+  if (c2 >= 0 && f < distance) {
+    in = true;
+    return steps(0.5 * (distance - f - margin));
+  }
+  return steps(0.5 * (f - distance - margin));
 }

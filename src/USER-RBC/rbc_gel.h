@@ -144,18 +144,32 @@ namespace RBCGel {
   class ContactGaps {
    public:
     ContactGaps(const Mesh &m, const double *L, double distance, double spacing);
-    bool contains(const double *q) const;
+    // is q in a contact gap (d1 + d2 < distance)?
+    bool contains(const double *q) const
+    {
+      bool in;
+      classify(q, 1.0, in);
+      return in;
+    }
+    // the same, and how many of the next points at spacing h along any straight line from q are
+    // certainly classified alike: d1 and the second-nearest distance d2 are 1-Lipschitz, so d1 + d2 changes
+    // by at most 2h from one point to the next (skips only where the margin exceeds 1e-9 distance)
+    long classify(const double *q, double h, bool &in) const;
     bool empty() const { return ncellsampled < 2; }
     size_t nsamples() const { return pcell.size(); }
     double memory() const;
 
    private:
-    double L[3], s[3], distance;
-    int nb[3], ncellsampled;
-    std::vector<double> px;       // 3 per sample, wrapped into [0, L)
-    std::vector<int> pcell;       // cell of each sample
-    std::vector<int> start;       // samples of bin b: start[b] .. start[b+1]
-    std::vector<char> active;     // some sample within distance/2 of the bin (its neighbourhood)
+    double L[3], s[3], distance, reach, smin;
+    int nb[3], ncellsampled, chebmax;
+    bool sorted_search;                          // the offsets below cover distinct bins
+    std::vector<double> px;                      // 3 per sample, wrapped into [0, L)
+    std::vector<int> pcell;                      // cell of each sample
+    std::vector<int> runend;                     // end of the run of samples of the same cell in its bin
+    std::vector<int> start;                      // samples of bin b: start[b] .. start[b+1]
+    std::vector<unsigned char> cheb;             // Chebyshev distance (in bins, capped) to a bin with samples
+    std::vector<std::array<int, 3>> offs;        // bin offsets by increasing lower bound of the distance
+    std::vector<double> offlb;                   // that lower bound (squared), for any point of the bin
     int bin(double x, int k) const;
     double nearest(const double *q, const int *b, int skip, double bound2, int &cell) const;
   };
