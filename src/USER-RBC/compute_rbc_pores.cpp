@@ -15,9 +15,9 @@
    counted apart (spanning).
 
    Parallel: the cell meshes are gathered on every rank (RBCGel::Mesh),
-   the lines dealt out round-robin over the ranks, and the chords
-   gathered and reduced in line order, so any number of ranks gives the
-   same numbers.
+   the lines dealt out in slice order over the ranks (each rank samples
+   only the faces near its slices), and the chords gathered and reduced
+   in line order, so any number of ranks gives the same numbers.
 ------------------------------------------------------------------------- */
 
 #include "compute_rbc_pores.h"
@@ -160,23 +160,41 @@ void ComputeRBCPores::evaluate()
   RBCGel::gather_mesh(lmp, cells, groupbit, STYLE, mesh, faces_too);
   const double L[3] = {domain->xprd, domain->yprd, domain->zprd};
   const int nc = mesh.ncells();
-  std::unique_ptr<RBCGel::ContactGaps> gaps;
-  if (gap > 0.0 && nc > 1) gaps.reset(new RBCGel::ContactGaps(mesh, L, gap, gap_spacing));
   const int me = comm->me, nprocs = comm->nprocs;
   const int nper = nslices * nlines;
+  // the lines dealt out in slice order (slice, direction, line), a contiguous range per rank: a rank
+  // needs the face samples near its own slices only
+  const bigint total_lines = 2 * (bigint) nper;
+  const bigint mylo = total_lines * me / nprocs, myhi = total_lines * (me + 1) / nprocs;
+  auto ordinal = [&](int d, int line) -> bigint {
+    const int slice = d == 0 ? line % nslices : line / nlines;
+    const int pos = d == 0 ? line / nslices : line % nlines;
+    return ((bigint) slice * 2 + d) * nlines + pos;
+  };
+  const double dz = L[2] / nslices;
+  std::vector<double> zmine;
+  for (int k = 0; k < nslices; k++) {
+    const bigint a = (bigint) k * 2 * nlines, b = a + 2 * (bigint) nlines;
+    if (a < myhi && b > mylo) zmine.push_back(OFF1 * dz + k * (nslices > 1 ? dz : 1.0));
+  }
+  std::unique_ptr<RBCGel::ContactGaps> gaps;
+  if (gap > 0.0 && nc > 1 && !zmine.empty())
+    gaps.reset(new RBCGel::ContactGaps(mesh, L, gap, gap_spacing, &zmine));
 
   // this rank's chords (global line, length, spanning) and per-line gap records (global line, gap
-  // length, chords entirely in gaps, chords cut by gaps), lines dealt out round-robin
+  // length, chords entirely in gaps, chords cut by gaps)
   std::vector<double> crec, lrec;
   int bad = 0;
-  const double dz = L[2] / nslices;
   for (int d = 0; d < 2; d++) {
     const double dl = L[d == 0 ? 1 : 0] / nlines;
     // lines along x: u = y (nlines), v = z (slices); along y: u = z (slices), v = x (nlines)
     const RBCGel::LineGrid g = d == 0 ? RBCGel::LineGrid(0, OFF0 * dl, dl, nlines, OFF1 * dz, dz, nslices)
                                       : RBCGel::LineGrid(1, OFF1 * dz, dz, nslices, OFF0 * dl, dl, nlines);
     std::vector<char> want(g.n(), 0);
-    for (int l = 0; l < g.n(); l++) want[l] = ((d * nper + l) % nprocs) == me;
+    for (int l = 0; l < g.n(); l++) {
+      const bigint o = ordinal(d, l);
+      want[l] = o >= mylo && o < myhi;
+    }
     std::vector<RBCGel::Crossing> cr;
     RBCGel::line_crossings(mesh, L, g, &want, cr);
     std::vector<RBCGel::Chord> ch;
@@ -208,12 +226,15 @@ void ComputeRBCPores::evaluate()
         long jb = 0;
         long same = -1;    // the next 'same' points are classified as the last one computed
         bool in = false;
+        RBCGel::ContactGaps::Near near;
+        long jlast = 0;
         for (long j = 0; j < m; j++) {
           if (same > 0) {
             same--;
           } else {
             p[d] = k.start + (j + 0.5) * h;
-            same = gaps->empty() ? m : gaps->classify(p, h, in);
+            same = gaps->empty() ? m : gaps->classify(p, h, in, near, (j - jlast) * h);
+            jlast = j;
           }
           if (in) glen += h;
           if (!in && prev_gap) jb = j;

@@ -562,7 +562,8 @@ int RBCGel::chords(std::vector<Crossing> &cr, int nlines, double La, const std::
 
 /* ---------------------------------------------------------------------- */
 
-RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distance_, double spacing) :
+RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distance_, double spacing,
+                                 const std::vector<double> *zq) :
     distance(distance_), ncellsampled(0)
 {
   for (int k = 0; k < 3; k++) L[k] = L_[k];
@@ -585,8 +586,33 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
     }
   }
   const int msub = std::max(1, (int) std::ceil(emax / spacing));
-  // near vertices: within distance + 2 emax of a vertex of another cell (periodic)
+  // the faces that can hold a sample within the farthest search (1.25 distance) of a query point
+  // (all if no zq, else only those near the planes z = zq)
+  const double band = 1.25 * distance * (1.0 + 1e-9) + 1e-9;
   const size_t nv = m.vcell.size();
+  std::vector<char> inband(m.face.size(), 1), vband(nv, zq ? 0 : 1);
+  if (zq) {
+    for (size_t f = 0; f < m.face.size(); f++) {
+      const int *id = m.face[f].data();
+      const double z0 = std::min(m.x[3 * id[0] + 2], std::min(m.x[3 * id[1] + 2], m.x[3 * id[2] + 2]));
+      const double z1 = std::max(m.x[3 * id[0] + 2], std::max(m.x[3 * id[1] + 2], m.x[3 * id[2] + 2]));
+      bool in = false;
+      for (double z : *zq) {
+        // the periodic image of z nearest the face's range
+        const double mid = 0.5 * (z0 + z1);
+        const double zi = z + L[2] * std::round((mid - z) / L[2]);
+        const double gap = zi < z0 ? z0 - zi : (zi > z1 ? zi - z1 : 0.0);
+        if (gap <= band) {
+          in = true;
+          break;
+        }
+      }
+      inband[f] = in;
+      if (in)
+        for (int k = 0; k < 3; k++) vband[id[k]] = 1;
+    }
+  }
+  // near vertices: within distance + 2 emax of a vertex of another cell (periodic), of the band faces
   std::vector<char> near(nv, 0);
   std::vector<double> wx(3 * nv);
   for (size_t i = 0; i < nv; i++)
@@ -624,14 +650,16 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
     }
     const double r2 = r * r;
     for (size_t i = 0; i < nv; i++)
+      if (vband[i])
       for (int ox : offs[0])
         for (int oy : offs[1])
           for (int oz : offs[2]) {
             const int bx = (vbin[i][0] + ox + vb[0]) % vb[0], by = (vbin[i][1] + oy + vb[1]) % vb[1],
                       bz = (vbin[i][2] + oz + vb[2]) % vb[2];
             for (int j = head[((size_t) bx * vb[1] + by) * vb[2] + bz]; j >= 0; j = next[j]) {
-              if ((size_t) j <= i || m.vcell[j] == m.vcell[i]) continue;
-              if (pdist2(&wx[3 * i], &wx[3 * j]) <= r2) near[i] = near[j] = 1;
+              if (near[i]) break;
+              if (m.vcell[j] == m.vcell[i]) continue;
+              if (pdist2(&wx[3 * i], &wx[3 * j]) <= r2) near[i] = 1;
             }
           }
   }
@@ -644,7 +672,7 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
   std::vector<int> sc;
   for (size_t f = 0; f < m.face.size(); f++) {
     const int *id = m.face[f].data();
-    if (!near[id[0]] && !near[id[1]] && !near[id[2]]) continue;
+    if (!inband[f] || (!near[id[0]] && !near[id[1]] && !near[id[2]])) continue;
     sampled[m.fcell[f]] = 1;
     for (size_t w = 0; w < nw; w++) {
       double p[3];
@@ -808,9 +836,11 @@ double RBCGel::ContactGaps::nearest(const double *q, const int *b, int skip, dou
   return best;
 }
 
-long RBCGel::ContactGaps::classify(const double *q0, double h, bool &in) const
+long RBCGel::ContactGaps::classify(const double *q0, double h, bool &in, Near &prev, double moved) const
 {
   in = false;
+  const Near last = prev;
+  prev = Near();
   if (ncellsampled < 2 || !(distance > 0.0)) return std::numeric_limits<long>::max() / 4;
   const double margin = 1e-9 * std::max(1.0, distance), half = 0.5 * distance;
   auto steps = [&](double room) { return room > 0.0 ? (long) std::floor(room / h) : 0L; };
@@ -825,16 +855,27 @@ long RBCGel::ContactGaps::classify(const double *q0, double h, bool &in) const
   const int c = cheb[((size_t) b[0] * nb[1] + b[1]) * nb[2] + b[2]];
   const double lbd = c >= 1 ? (c - 1) * smin * (1.0 - 1e-12) : 0.0;
   if (lbd >= half) return steps(lbd - half - margin);
+  // d1 and d2 are 1-Lipschitz: at most their values 'moved' before plus 'moved' (searches bounded by that)
+  auto bounded = [&](double known, double dflt) {
+    const double b1 = known + moved + margin;
+    return b1 < dflt ? b1 : dflt;
+  };
   int c1, c2;
-  const double d1s = nearest(q, b, -1, reach * reach, c1);
+  double bound = bounded(last.d1, reach);
+  double d1s = nearest(q, b, -1, bound * bound, c1);
+  if (c1 < 0 && bound < reach) d1s = nearest(q, b, -1, reach * reach, c1);    // round-off: search in full
   if (c1 < 0) return steps(reach - half - margin);
   const double d1 = std::sqrt(d1s);
+  prev.d1 = d1;
   // d1 >= distance/2: d1 + d2 >= distance (pores.ContactGaps.nearest_two examines only d1 < distance/2)
   if (d1 >= half) return steps(d1 - half - margin);
   // the nearest sample of another cell, looked for up to distance/4 beyond the gap rule's reach
   const double r2 = distance - d1 + 0.25 * distance;
-  const double d2s = nearest(q, b, c1, r2 * r2, c2);
+  bound = bounded(last.d2, r2);
+  double d2s = nearest(q, b, c1, bound * bound, c2);
+  if (c2 < 0 && bound < r2) d2s = nearest(q, b, c1, r2 * r2, c2);
   const double f = c2 < 0 ? d1 + r2 : d1 + std::sqrt(d2s);
+  if (c2 >= 0) prev.d2 = std::sqrt(d2s);
   if (c2 >= 0 && f < distance) {
     in = true;
     return steps(0.5 * (distance - f - margin));

@@ -30,6 +30,7 @@
 #include "lmptype.h"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -143,18 +144,26 @@ namespace RBCGel {
   // of a gap point); periodic box L.  The samples are binned at >= distance/2.
   class ContactGaps {
    public:
-    ContactGaps(const Mesh &m, const double *L, double distance, double spacing);
+    // zq: only points in the planes z = zq will be asked about (the faces far from them are left out)
+    ContactGaps(const Mesh &m, const double *L, double distance, double spacing,
+                const std::vector<double> *zq = nullptr);
     // is q in a contact gap (d1 + d2 < distance)?
     bool contains(const double *q) const
     {
       bool in;
-      classify(q, 1.0, in);
+      Near n;
+      classify(q, 1.0, in, n, 0.0);
       return in;
     }
     // the same, and how many of the next points at spacing h along any straight line from q are
     // certainly classified alike: d1 and the second-nearest distance d2 are 1-Lipschitz, so d1 + d2 changes
     // by at most 2h from one point to the next (skips only where the margin exceeds 1e-9 distance)
-    long classify(const double *q, double h, bool &in) const;
+    // prev: d1 and d2 found at a point 'moved' before on the same line (upper bounds d + moved here; +inf
+    // when unknown), updated
+    struct Near {
+      double d1 = HUGE_VAL, d2 = HUGE_VAL;
+    };
+    long classify(const double *q, double h, bool &in, Near &prev, double moved) const;
     bool empty() const { return ncellsampled < 2; }
     size_t nsamples() const { return pcell.size(); }
     double memory() const;
