@@ -684,7 +684,7 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
   for (int c = 0; c < nc; c++) ncellsampled += sampled[c];
   // bins of >= distance/4 (at most 128 per edge) for the nearest-sample searches, sorted by cell inside a
   // bin (the samples are generated in cell order: a stable counting sort by bin keeps it)
-  reach = distance;
+  reach = 0.75 * distance;
   for (int k = 0; k < 3; k++) {
     nb[k] = distance > 0.0 ? std::max(1, std::min(128, (int) std::floor(L[k] / (0.25 * distance)))) : 1;
     s[k] = L[k] / nb[k];
@@ -743,6 +743,79 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
         if (reached[b] && cheb[b] > it) cheb[b] = (unsigned char) it;
     }
   }
+  // coarse bins: the two nearest distinct cells of every bin in Chebyshev distance, up to lmax, by
+  // repeated dilation keeping the two best distinct cells (exact for the two nearest: a cell among the
+  // two nearest of a bin is among the two nearest of every bin on a shortest path to it); a point of a
+  // bin at Chebyshev distance c from the samples of a cell is at least (c - 1) csmin from them
+  for (int k = 0; k < 3; k++) {
+    cnb[k] = distance > 0.0 ? std::max(1, std::min(64, (int) std::floor(L[k] / (0.5 * distance)))) : 1;
+    cs[k] = L[k] / cnb[k];
+  }
+  csmin = std::min(cs[0], std::min(cs[1], cs[2]));
+  lmax = std::min(250, (int) std::ceil(1.25 * distance / csmin) + 1);
+  const size_t ncb = (size_t) cnb[0] * cnb[1] * cnb[2];
+  const unsigned char lfar = (unsigned char) (lmax + 1);
+  ca.assign(ncb, -1);
+  cb.assign(ncb, -1);
+  da.assign(ncb, lfar);
+  db.assign(ncb, lfar);
+  std::vector<int> ta, tb;
+  std::vector<unsigned char> tda, tdb;
+  // offer cell c at distance dc to coarse bin h (of the t* arrays)
+  auto offer = [&](size_t h, int c, unsigned char dc) {
+    if (c < 0) return;
+    if (c == ta[h]) {
+      if (dc < tda[h]) tda[h] = dc;
+    } else if (c == tb[h]) {
+      if (dc < tdb[h]) tdb[h] = dc;
+    } else if (ta[h] < 0 || dc < tda[h]) {
+      tb[h] = ta[h];
+      tdb[h] = tda[h];
+      ta[h] = c;
+      tda[h] = dc;
+    } else if (tb[h] < 0 || dc < tdb[h]) {
+      tb[h] = c;
+      tdb[h] = dc;
+    }
+    if (tb[h] >= 0 && tdb[h] < tda[h]) {
+      std::swap(ta[h], tb[h]);
+      std::swap(tda[h], tdb[h]);
+    }
+  };
+  ta = ca;
+  tb = cb;
+  tda = da;
+  tdb = db;
+  for (size_t p = 0; p < ns; p++) {
+    size_t h = 0;
+    for (int k = 0; k < 3; k++) h = h * cnb[k] + std::max(0, std::min((int) (px[3 * p + k] / cs[k]), cnb[k] - 1));
+    offer(h, pcell[p], 0);
+  }
+  for (int it = 1; it <= lmax; it++) {
+    // one Chebyshev step (27-neighbourhood) as steps along x, y, z: what arrives is at distance it
+    for (int k = 0; k < 3; k++) {
+      if (cnb[k] == 1) continue;
+      const size_t stride = k == 0 ? (size_t) cnb[1] * cnb[2] : (k == 1 ? (size_t) cnb[2] : 1);
+      ca = ta;
+      cb = tb;
+      da = tda;
+      db = tdb;
+      for (size_t h = 0; h < ncb; h++) {
+        if (ca[h] < 0) continue;
+        const int i = (int) ((h / stride) % cnb[k]);
+        const size_t up = i + 1 < cnb[k] ? h + stride : h - (size_t) (cnb[k] - 1) * stride;
+        const size_t dn = i > 0 ? h - stride : h + (size_t) (cnb[k] - 1) * stride;
+        offer(up, ca[h], (unsigned char) it);
+        offer(up, cb[h], (unsigned char) it);
+        offer(dn, ca[h], (unsigned char) it);
+        offer(dn, cb[h], (unsigned char) it);
+      }
+    }
+  }
+  ca.swap(ta);
+  cb.swap(tb);
+  da.swap(tda);
+  db.swap(tdb);
   // the searches reach at most 1.5 distance: the bin offsets within it, by increasing lower bound
   const double rmax = 1.5 * distance * (1.0 + 1e-9);
   int kk[3];
@@ -869,6 +942,14 @@ long RBCGel::ContactGaps::classify(const double *q0, double h, bool &in, Near &p
   prev.d1 = d1;
   // d1 >= distance/2: d1 + d2 >= distance (pores.ContactGaps.nearest_two examines only d1 < distance/2)
   if (d1 >= half) return steps(d1 - half - margin);
+  // no other cell near: d2 >= (c - 1) csmin, c the coarse Chebyshev distance to the nearest other cell
+  {
+    size_t hc = 0;
+    for (int k = 0; k < 3; k++) hc = hc * cnb[k] + std::max(0, std::min((int) (q[k] / cs[k]), cnb[k] - 1));
+    const int co = ca[hc] == c1 ? db[hc] : da[hc];
+    const double lb2 = co >= 1 ? (co - 1) * csmin * (1.0 - 1e-12) : 0.0;
+    if (d1 + lb2 >= distance) return steps(0.5 * (d1 + lb2 - distance - margin));
+  }
   // the nearest sample of another cell, looked for up to distance/4 beyond the gap rule's reach
   const double r2 = distance - d1 + 0.25 * distance;
   bound = bounded(last.d2, r2);

@@ -177,6 +177,12 @@ namespace RBCGel {
     std::vector<int> runend;                     // end of the run of samples of the same cell in its bin
     std::vector<int> start;                      // samples of bin b: start[b] .. start[b+1]
     std::vector<unsigned char> cheb;             // Chebyshev distance (in bins, capped) to a bin with samples
+    // coarse bins (>= distance/2): the two nearest distinct cells in Chebyshev distance (coarse bins,
+    // capped at lmax + 1), cells ca, cb (-1: none) at distances da <= db
+    int cnb[3], lmax;
+    double cs[3], csmin;
+    std::vector<int> ca, cb;
+    std::vector<unsigned char> da, db;
     std::vector<std::array<int, 3>> offs;        // bin offsets by increasing lower bound of the distance
     std::vector<double> offlb;                   // that lower bound (squared), for any point of the bin
     int bin(double x, int k) const;
