@@ -1,7 +1,7 @@
 /* ----------------------------------------------------------------------
-   Reliability: a table of malformed commands for all eleven USER-RBC
+   Reliability: a table of malformed commands for twelve USER-RBC
    styles (bond wlc/pow, dihedral rbc/bend, fix rbc/julicher,
-   fix rbc/areavolume, compute rbc/cell, pair sdpd/fluid, sdpd/spin,
+   fix rbc/areavolume, compute rbc/cell, compute rbc/pores, pair sdpd/fluid, sdpd/spin,
    rbc/adhesion, rbc/coupling, fix rbc/sediment, fix rbc/bounce): wrong
    argument counts, negative, out-of-range or non-numeric coefficients,
    missing groups and variables, the wrong atom style, missing
@@ -164,6 +164,16 @@ const Case cases[] = {
    "Compute rbc/cell: molecules 1 and 2 overlap at the start: their centres are 0.3 apart"},
   {"compute rbc/cell", MOL, "bond_style zero\nbond_coeff *\nangle_style zero\nangle_coeff *\npair_style zero 2.0\npair_coeff * *\ncompute c memb rbc/cell\nthermo_style custom step c_c[1]\nthermo 1\nvariable big atom 1e300*1e300\nset atom 5 vx v_big\nfix nve all nve\nneigh_modify delay 0 every 1000 check no\nrun 1 post no",
    "Compute rbc/cell: molecule 1 has area .* at step 1: atom 5 has a non-finite position"},
+  // ---- compute rbc/pores
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores nlines 0", "Compute rbc/pores: nlines must be an integer in 1..100000, got 0"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores gap -1", "Compute rbc/pores: gap must be >= 0, got -1"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores gap_spacing abc", "Compute rbc/pores: gap_spacing must be a number, got 'abc'"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores bins", "Compute rbc/pores: 'bins' needs a value"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores holes 3", "Unknown compute rbc/pores keyword 'holes'"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores gap 0.2 gap_spacing 0.5", "Compute rbc/pores: gap_spacing 0.5 is larger than the gap distance 0.2"},
+  {"compute rbc/pores", MOLFF, "compute p memb rbc/pores gap sigma 0", "Compute rbc/pores: gap sigma must be > 0, got 0"},
+  {"compute rbc/pores", ATOMIC, "compute p memb rbc/pores\nrun 0", "Compute rbc/pores requires atoms with molecule IDs"},
+  {"compute rbc/pores", MOLFF, "change_box all boundary p p f\ncompute p memb rbc/pores\nrun 0", "Compute rbc/pores needs a box periodic along x, y and z"},
   // ---- pair_style sdpd/fluid
   {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid 1.0", "Incorrect number of args for pair_style sdpd/fluid: got 1, expected 2"},
   {"pair sdpd/fluid", MOLFF, "pair_style sdpd/fluid -1.0 5", "Pair style sdpd/fluid: kBT must be >= 0"},
@@ -356,7 +366,8 @@ TEST(BadInput, BaseSystemsRunWhenTheInputIsRight)
              "fix av memb rbc/areavolume ka 1 kd 1 kv 1 faces " + std::string(RBC_TEST_SOURCE_DIR) +
              "/potentials/rbc_162.faces\n"
              "fix s memb rbc/sediment 0.05 fluid fluid phi v_half eta 1.0\nfix b fluid rbc/bounce memb\n"
-             "compute c memb rbc/cell\nthermo_style custom step pe c_c[1] c_c[2]\nrun 0 post no\n");
+             "compute c memb rbc/cell\ncompute p memb rbc/pores nlines 20 nslices 4\n"
+             "thermo_style custom step pe c_c[1] c_c[2] c_p[1] c_p[2] c_p[3]\nrun 0 post no\n");
     EXPECT_EQ(l.natoms(), 162 + 60);
   }
   {
@@ -376,7 +387,7 @@ TEST(BadInput, MalformedCommandsGiveTheirErrors)
 {
   RBC_SERIAL_ONLY();
   const char *styles[] = {"bond wlc/pow",      "dihedral rbc/bend", "fix rbc/julicher", "fix rbc/areavolume",
-                          "compute rbc/cell",  "pair sdpd/fluid",   "pair sdpd/spin",   "pair rbc/adhesion",
+                          "compute rbc/cell",  "compute rbc/pores", "pair sdpd/fluid",   "pair sdpd/spin",   "pair rbc/adhesion",
                           "pair rbc/coupling", "fix rbc/sediment",  "fix rbc/bounce"};
   const int ncases = (int) (sizeof(cases) / sizeof(cases[0]));
   EXPECT_GE(ncases, 40);
