@@ -92,7 +92,7 @@ foreach(d ${_decks})
   set_tests_properties(deck.${_tn} PROPERTIES LABELS integration TIMEOUT 1200)
 endforeach()
 
-# in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure) = the Python analysis, on 1 and 2 ranks
+# in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure, rbc/pores) = the Python analysis, on 1 and 2 ranks
 foreach(np 1 2)
   add_test(NAME insitu_vs_python.np${np} COMMAND ${CMAKE_COMMAND} -E env ${RBC_MPI_ENV} MPLBACKEND=Agg
            ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/check_insitu.py ${RBC_LMP} ${np} ${MPIEXEC_BIN})
