@@ -670,6 +670,15 @@ RBCGel::ContactGaps::ContactGaps(const Mesh &m, const double *L_, double distanc
   std::vector<char> sampled(nc, 0);
   std::vector<double> sx;
   std::vector<int> sc;
+  {
+    size_t nnear = 0;
+    for (size_t f = 0; f < m.face.size(); f++) {
+      const int *id = m.face[f].data();
+      nnear += inband[f] && (near[id[0]] || near[id[1]] || near[id[2]]);
+    }
+    sx.reserve(3 * nw * nnear);
+    sc.reserve(nw * nnear);
+  }
   for (size_t f = 0; f < m.face.size(); f++) {
     const int *id = m.face[f].data();
     if (!inband[f] || (!near[id[0]] && !near[id[1]] && !near[id[2]])) continue;
