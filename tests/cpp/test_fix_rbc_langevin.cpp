@@ -199,14 +199,15 @@ TEST(FixRBCLangevin, InternalFrictionActsOnTheNonRigidPart)
 TEST(FixRBCLangevin, TemperaturesAtKBT)
 {
   // harmonic edges (a stressed but stable network), kBT = 1.3: time averages of the internal, translational
-  // and rotational temperatures over 200 tau
+  // and rotational temperatures over 100 tau (the cells' velocities decorrelate in m_cell/(N gamma) = 0.5 tau:
+  // about 200 samples of 6 rigid degrees of freedom, a 4 % statistical error of the rigid temperatures)
   Lammps l;
-  setup(l, "fix lang all rbc/langevin 1.3 777 gamma 0.5 internal 4.0\nfix nve all nve\ntimestep 0.005",
+  setup(l, "fix lang all rbc/langevin 1.3 777 gamma 2.0 internal 4.0\nfix nve all nve\ntimestep 0.005",
         velocities(0.0), "harmonic");
-  l.cmd("run 4000");
+  l.cmd("run 2000");
   l.cmd("reset_timestep 0");
-  l.cmd("fix avt2 all ave/time 10 4000 40000 f_lang[1] f_lang[2] f_lang[3]");
-  l.cmd("run 40000");
+  l.cmd("fix avt2 all ave/time 10 2000 20000 f_lang[1] f_lang[2] f_lang[3]");
+  l.cmd("run 20000");
   Fix *avt = l.lmp->modify->fix[l.lmp->modify->find_fix("avt2")];
   const double Ti = avt->compute_vector(0), Tt = avt->compute_vector(1), Tr = avt->compute_vector(2);
   EXPECT_NEAR(Ti, 1.3, 0.03 * 1.3) << "internal temperature";
