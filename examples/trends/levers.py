@@ -134,6 +134,11 @@ def main(argv=None):
     rows, summary = [], {}
     for name, fscale, dt, mv in settings:
         for d in sorted(glob.glob(os.path.join(a.out, name, "rbc_*"))):
+            if not os.path.exists(os.path.join(d, "done")):
+                continue                                          # an unfinished run of another --eps
+            with open(os.path.join(d, "case.json")) as fh:
+                if not any(abs(json.load(fh)["eps"] - e) < 1e-9 for e in epss):
+                    continue
             r = analyse_run(d)
             r.update(setting=name, fscale=fscale, dt=dt, mv=mv)
             rows.append(r)
@@ -158,8 +163,9 @@ def main(argv=None):
             fh.write(",".join(str(r[c]) for c in cols) + "," +
                      ",".join(f"{r[q][-1]:.6g}" for q in ("msd", "contacts", "largest", "f2f")) + "\n")
     with open(os.path.join(a.out, "levers.json"), "w") as fh:
-        json.dump({"time_s": a.time, "replicas": a.replicas, "summary": summary}, fh, indent=1)
-    plot(rows, settings, epss, os.path.join(a.out, "levers.png"))
+        json.dump({"time_s": a.time, "replicas": a.replicas, "np": a.np, "loadavg_at_analysis": os.getloadavg(),
+                   "summary": summary}, fh, indent=1)
+    plot(rows, settings, epss, os.path.join(a.out, "levers.png"), a.np)
     w = max(len(k) for k in summary)
     sys.stdout.write(f"{'setting':{w}s}  wall/phys  T_int      T_rigid    <l> (um)       MSD (um^2)     contacts   f2f\n")
     for k, s in summary.items():
@@ -170,7 +176,7 @@ def main(argv=None):
     return 0
 
 
-def plot(rows, settings, epss, path):
+def plot(rows, settings, epss, path, nranks):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -198,7 +204,7 @@ def plot(rows, settings, epss, path):
                 for n in names]
         ax[1, 1].bar(np.arange(len(names)) + 0.4 * j, wall, 0.4, label=f"eps={e:g}")
     ax[1, 1].set_xticks(np.arange(len(names)) + 0.2, names, rotation=30, ha="right")
-    ax[1, 1].set(ylabel="wall s per physical s (2 ranks)", title="time-to-result")
+    ax[1, 1].set(ylabel=f"wall s per physical s ({nranks} rank{'s' if nranks > 1 else ''})", title="time-to-result")
     for a_ in ax.flat:
         a_.legend(fontsize=6)
     fig.tight_layout()
