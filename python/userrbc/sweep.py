@@ -18,6 +18,10 @@ dihedral rbc/bend, fix rbc/areavolume, compute rbc/cell, pair sdpd/fluid + rbc/a
 hybrid/overlay, fix rbc/sediment) and stock LAMMPS for the rest; :func:`missing_styles` compares what the deck
 needs with the style macros in src/USER-RBC/*.h.  At set-up the deck prints one ``SUSPENSION_NUMBERS`` line
 (forces, Re, Ma, Sc, Pe, physical time step); the runner copies it into case.json (``numbers``).
+
+``--protocol implicit`` runs examples/trends/in.gel instead (the cells alone under fix rbc/langevin, no fluid:
+the gel-formation stage of the two-stage protocol, :data:`DECKS`), and ``--from-gel DIR`` builds every case
+from the last frame of a finished implicit sweep with fresh fluid (its second stage; doc/suspension.md).
 """
 
 from __future__ import annotations
