@@ -393,6 +393,9 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, **kw) -> dict:
     fits = fit_groups(rows)
     trends = paired_trends(reps)
     _write_csv(os.path.join(rep, "trends.csv"), trends, TREND_COLUMNS)
+    from .claims import evaluate_claims, write_claims
+    name = os.path.basename(os.path.abspath(sweep_dir))
+    write_claims(evaluate_claims(reps), rep, title=f"The paper's claims on {name}")
     _dump_json({"rows": rows, "replicas": reps, "fits_k_A_plus_B_l2": fits, "trends_paired_by_replica": trends,
                 "notes": {"intervals": "<name>_ci95: 95 % Student-t half-width over independent replicas",
                           "errors": "sem_l, k_err, p_phi_sem: error of the replica mean (sd/sqrt(N)), or for one "

@@ -164,6 +164,14 @@ def register_cli(subparsers) -> None:
     p.add_argument("--discard", type=fraction, default=0.5)
     p.add_argument("--no-figures", action="store_true")
     p.set_defaults(func=_figures)
+
+    p = sub.add_parser("claims", help="the paper's claims tested on a sweep report: claims.md, claims.csv")
+    p.add_argument("report_dir", help="a sweep's report/ directory (with replicas.csv)")
+    p.add_argument("--static", default=None, metavar="REPORT_DIR",
+                   help="report/ of a static sweep (e.g. the gel stage of the two-stage protocol): its groups "
+                        "count as '<group> static'")
+    p.add_argument("-o", "--output", default=None, help="output directory (default: report_dir)")
+    p.set_defaults(func=_claims)
     g.set_defaults(func=lambda a: (g.print_help(sys.stderr), 2)[1])
 
 
@@ -300,6 +308,19 @@ def _analyse(a):
                      f" +- {po.get('sem_l', float('nan')):.2g} um; p_phi = {pe.get('p_phi', float('nan')):.3g}; "
                      f"k = {k.get('k', float('nan')):.4g} +- {k.get('k_err', float('nan')):.2g}\n"
                      f"wrote {os.path.join(a.case_dir, 'analysis', 'analysis.json')}\n")
+    return 0
+
+
+def _claims(a):
+    from .claims import evaluate_claims, read_replicas, write_claims
+    rows = read_replicas(a.report_dir)
+    static = read_replicas(a.static) if a.static else None
+    cl = evaluate_claims(rows, static)
+    files = write_claims(cl, a.output or a.report_dir)
+    w = max(len(c["claim"]) for c in cl)
+    for c in cl:
+        sys.stdout.write(f"{c['claim']:{w}s}  {c['verdict']:13s} {c['evidence']}\n")
+    sys.stdout.write(f"wrote {files['md']}, {files['csv']}\n")
     return 0
 
 
