@@ -97,3 +97,12 @@ def test_claims_cli(tmp_path):
     r = subprocess.run([PYTHON, "-m", "userrbc", "gel", "claims", str(tmp_path / "nothing")], capture_output=True,
                        text=True, env=_env())
     assert r.returncode != 0 and "replicas.csv not found" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_extra_rows_fill_missing_groups_only():
+    rows, static = paper_like()
+    flowing = [r for r in rows if r["group"] in ("rbc phi=0.25", "rbc phi=0.35")]
+    gel = [dict(r, mean_l=r["mean_l"] + 5.0) if r["group"] == "rbc phi=0.25" else r for r in rows]
+    cl = {c["id"]: c for c in evaluate_claims(flowing, None, gel)}
+    assert cl["rigid_flattens"]["verdict"] == "yes" and cl["spheres_above_then_saturate"]["verdict"] == "yes"
+    assert cl["l_rises_0.25"]["evidence"] == {c["id"]: c for c in evaluate_claims(rows)}["l_rises_0.25"]["evidence"]

@@ -107,15 +107,21 @@ def _rise(rows, group, q, unit):
     if len(ee) < 2:
         return "not measured", f"group '{group}': fewer than 2 ε values", ""
     d = _paired(rows, ee[0], ee[-1], q)
+    if d["n"] == 0:
+        return "not measured", f"group '{group}': no finite {q} at ε = {ee[0]:g} and {ee[-1]:g} in one replica", group
     s = _sign(d)
     verdict = {"+": "yes", "-": "no", "0": "not resolved", "": "not resolved"}[s]
     return verdict, f"{q}({ee[-1]:g}) − {q}({ee[0]:g}) paired = {_fmt(d, unit)}", group
 
 
-def evaluate_claims(rows, static_rows=None) -> list:
+def evaluate_claims(rows, static_rows=None, extra_rows=None) -> list:
     """The claims of :data:`CLAIMS` on the replica rows of a sweep (and optionally the rows of a static sweep,
-    relabelled ``<group> static``).  Returns one dict per claim: id, claim, verdict, evidence, groups."""
+    relabelled ``<group> static``, and ``extra_rows``, whose groups are used where ``rows`` has none of that
+    name: e.g. the rigid cells and spheres of the two-stage protocol's gel stage).  Returns one dict per claim:
+    id, claim, verdict, evidence, groups."""
     rows = [dict(r) for r in rows]
+    have = {r["group"] for r in rows}
+    rows += [dict(r) for r in extra_rows or [] if r["group"] not in have]
     for r in static_rows or []:
         r = dict(r)
         if not r["group"].endswith(" static"):

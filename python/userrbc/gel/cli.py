@@ -170,6 +170,8 @@ def register_cli(subparsers) -> None:
     p.add_argument("--static", default=None, metavar="REPORT_DIR",
                    help="report/ of a static sweep (e.g. the gel stage of the two-stage protocol): its groups "
                         "count as '<group> static'")
+    p.add_argument("--also", action="append", default=[], metavar="REPORT_DIR",
+                   help="report/ whose groups are used where report_dir has none of that name (repeatable)")
     p.add_argument("-o", "--output", default=None, help="output directory (default: report_dir)")
     p.set_defaults(func=_claims)
     g.set_defaults(func=lambda a: (g.print_help(sys.stderr), 2)[1])
@@ -315,7 +317,8 @@ def _claims(a):
     from .claims import evaluate_claims, read_replicas, write_claims
     rows = read_replicas(a.report_dir)
     static = read_replicas(a.static) if a.static else None
-    cl = evaluate_claims(rows, static)
+    extra = [r for d in a.also for r in read_replicas(d)]
+    cl = evaluate_claims(rows, static, extra)
     files = write_claims(cl, a.output or a.report_dir)
     w = max(len(c["claim"]) for c in cl)
     for c in cl:
