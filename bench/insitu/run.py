@@ -35,7 +35,8 @@ env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIR
 cmd = ["mpirun", "-np", str(a.np), os.path.abspath(a.lmp), "-in", os.path.join(ROOT, "bench", "insitu", "in.insitu_cost"),
        "-var", "rbc_root", ROOT, "-var", "data", os.path.abspath(a.data), "-var", "eps", str(a.eps),
        "-var", "phi", str(a.phi), "-var", "cytosol", "1", "-var", "nrelax", "20", "-var", "nsteps", "100",
-       "-var", "insitu", str(a.every), "-var", "ncost", str(a.ncost), "-var", "nthermo", "20",
+       "-var", "insitu", str(a.every), "-var", "insitu_pores", str(a.every), "-var", "ncost", str(a.ncost),
+       "-var", "nthermo", "20",
        "-log", "log.insitu_cost"]
 t0 = time.time()
 p = None if a.parse_only else subprocess.Popen(cmd, cwd=work, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
