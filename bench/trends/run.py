@@ -66,7 +66,8 @@ for k, (name, d, deck, extra, dt, fscale) in enumerate(runs):
     log = f"log.bench.{k}"
     cmd = ["mpirun", "-np", str(a.np), os.path.abspath(a.lmp), "-in", os.path.join(ROOT, deck), "-var", "rbc_root",
            ROOT, "-var", "eps", str(a.eps), "-var", "nsteps", str(a.nsteps), "-var", "nthermo", str(a.nsteps),
-           "-var", "ndump", str(a.nsteps), "-var", "nrestart", str(10 * a.nsteps), "-log", log, "-screen", "none"] + extra
+           "-var", "ndump", str(a.nsteps), "-var", "nrestart", str(10 * a.nsteps), "-log", log,
+           "-screen", "none"] + extra
     subprocess.run(cmd, cwd=d, env=env, check=True)
     text = open(os.path.join(d, log)).read()
     m = re.findall(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)

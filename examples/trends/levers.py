@@ -123,7 +123,8 @@ def main(argv=None):
         el = time.time() - t0
         done_cost = sum(cost[:k])
         eta = el / done_cost * (sum(cost) - done_cost) if done_cost > 0 and el > 5 else float("nan")
-        sys.stderr.write(f"levers: setting {k + 1}/{len(settings)} {name}: fscale {fscale}, dt {dt}, mv {mv}, {nsteps} steps "
+        sys.stderr.write(f"levers: setting {k + 1}/{len(settings)} {name}: fscale {fscale}, dt {dt}, mv {mv}, "
+                         f"{nsteps} steps "
                          f"per run; {el / 60:.1f} min so far, ~{eta / 60:.0f} min left\n")
         r = W.run_sweep(cases, os.path.join(a.out, name), a.lmp, a.np, deck_opts=opts, analyse=False,
                         protocol="implicit")
@@ -167,10 +168,12 @@ def main(argv=None):
                    "summary": summary}, fh, indent=1)
     plot(rows, settings, epss, os.path.join(a.out, "levers.png"), a.np)
     w = max(len(k) for k in summary)
-    sys.stdout.write(f"{'setting':{w}s}  wall/phys  T_int      T_rigid    <l> (um)       MSD (um^2)     contacts   f2f\n")
+    sys.stdout.write(f"{'setting':{w}s}  wall/phys  T_int      T_rigid    <l> (um)       MSD (um^2)     "
+                     "contacts   f2f\n")
     for k, s in summary.items():
         f = lambda q: f"{s[q]['mean']:.3g}±{s[q]['half_width']:.2g}"           # noqa: E731
-        sys.stdout.write(f"{k:{w}s}  {s['wall_s_per_phys_s']:8.2f}  {f('T_mean'):10s} {f('T_rigid'):10s} {f('mean_l'):14s} "
+        sys.stdout.write(f"{k:{w}s}  {s['wall_s_per_phys_s']:8.2f}  {f('T_mean'):10s} {f('T_rigid'):10s} "
+                         f"{f('mean_l'):14s} "
                          f"{f('msd_final'):14s} {f('contacts_final'):10s} {f('f2f_final')}\n")
     sys.stdout.write(f"wrote {a.out}/levers.csv, levers.json, levers.png\n")
     return 0

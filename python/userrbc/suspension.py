@@ -61,8 +61,8 @@ from .paths import data_root
 from .gel import geometry as G
 
 __all__ = ["CELL_KINDS", "CellTemplate", "load_template", "Suspension", "pack_cells", "place_fluid",
-           "build_suspension", "refill_suspension", "write_data", "write_vars", "fibrinogen_to_eps", "detachment_force_pN",
-           "random_rotations",
+           "build_suspension", "refill_suspension", "write_data", "write_vars", "fibrinogen_to_eps",
+           "detachment_force_pN", "random_rotations",
            "nematic_order", "register_cli", "PackingError"]
 
 ROOT = data_root()   # checkout, installed share/user-rbc or $USER_RBC_ROOT (userrbc.paths)
@@ -588,7 +588,8 @@ def refill_suspension(dump: str, kind: str = "rbc", template=None, step=None, fl
             "seed": seed, "nematic_order_of_cell_axes": float("nan")}
     params = {"kind": kind, "template": T.stem, "params_file": CELL_KINDS[kind][1], "eps": float(eps),
               "detachment_force_pN_estimate": detachment_force_pN(float(eps)), "fluid_density": fluid_density,
-              "gap": float("nan"), "fluid_gap": fluid_gap, "from_dump": os.path.abspath(dump), "from_step": int(fr.step)}
+              "gap": float("nan"), "fluid_gap": fluid_gap, "from_dump": os.path.abspath(dump),
+              "from_step": int(fr.step)}
     params.update(extra)
     return Suspension(T, kind, L, None, X, fluid, cyt, params, info)
 
