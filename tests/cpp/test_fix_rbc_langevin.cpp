@@ -156,7 +156,7 @@ double fixvec(Lammps &l, int i)
 TEST(FixRBCLangevin, RigidMotionFeelsGammaOnly)
 {
   // no noise (kBT = 0): the force is the friction alone; a rigid motion of each cell feels -gamma v
-  const double g = 0.7, gi = 25.0;
+  const double g = 0.7;
   const auto v = velocities(0.0);
   Lammps l;
   setup(l, "fix lang all rbc/langevin 0.0 4242 gamma 0.7 internal 25.0", v);
@@ -166,7 +166,6 @@ TEST(FixRBCLangevin, RigidMotionFeelsGammaOnly)
   for (size_t k = 0; k < v.size(); k++) worst = std::max(worst, std::fabs(f[k] + g * v[k]));
   EXPECT_LT(worst, 1e-11) << "a rigid motion felt the internal friction";
   EXPECT_LT(fixvec(l, 0), 1e-20) << "internal temperature of a rigid motion";
-  (void) gi;
 }
 
 TEST(FixRBCLangevin, InternalFrictionActsOnTheNonRigidPart)
