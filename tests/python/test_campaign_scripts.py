@@ -1,0 +1,59 @@
+"""The campaign's shell drivers: run_campaign.sh and scripts/cluster/campaign_slurm.sh share the case lists of
+examples/trends/campaign_args.sh; the Slurm driver submits its chain of jobs (a stand-in sbatch records them)."""
+import os
+import subprocess
+
+from _pyenv import ROOT, env
+
+SLURM = os.path.join(ROOT, "scripts", "cluster", "campaign_slurm.sh")
+ARGS = os.path.join(ROOT, "examples", "trends", "campaign_args.sh")
+
+FAKE_SBATCH = """#!/bin/bash
+n=$(( $(wc -l < "$SBATCH_LOG" 2>/dev/null || echo 0) + 101 ))
+echo "$n $*" >> "$SBATCH_LOG"
+echo "$n"
+"""
+
+
+def _args(extra_env, var):
+    out = subprocess.run(["bash", "-c", f'source "{ARGS}"; printf "%s\\n" "${{{var}[@]}}"'],
+                         env=env(**extra_env), capture_output=True, text=True, check=True).stdout
+    return out.split("\n")[:-1]
+
+
+def test_campaign_args_defaults_and_settings():
+    gel = _args({}, "GEL_ARGS")
+    assert gel[:4] == ["--protocol", "implicit", "--out", "runs/trends/gel"]
+    assert gel[gel.index("--phi") + 1] == "0.2,0.25,0.35" and gel[gel.index("--extras") + 1] == "rigid,sphere"
+    assert gel[gel.index("--nsteps") + 1] == "21400" and gel[gel.index("--ndump") + 1] == "2140"
+    flow = _args({"OUT": "x", "BOX": "50", "FLOW_STEPS": "8"}, "FLOW_ARGS")
+    assert flow[:4] == ["--from-gel", "x/gel", "--out", "x/flow"]
+    assert flow[flow.index("--box") + 1] == "50" and flow[flow.index("--ndump") + 1] == "1"
+    assert _args({"OUT": "x"}, "CLAIMS_ARGS") == ["x/flow/report", "--static", "x/gel/report", "--also",
+                                                   "x/gel/report", "-o", "x"]
+
+
+def test_slurm_submit_chains_build_gels_and_stage2(tmp_path):
+    sb = tmp_path / "sbatch"
+    sb.write_text(FAKE_SBATCH)
+    sb.chmod(0o755)
+    log = tmp_path / "sbatch.log"
+    e = {"SBATCH": str(sb), "SBATCH_LOG": str(log), "OUT": str(tmp_path / "camp"), "BOX": "12", "REPLICAS": "2",
+         "EPS": "0,4.4", "GEL_STEPS": "40", "SBATCH_ARGS": "--account=me"}
+    p = subprocess.run(["bash", SLURM, "submit"], env=env(**e), capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    calls = log.read_text().splitlines()
+    assert len(calls) == 3, calls
+    assert calls[0].startswith("101 --parsable --account=me --ntasks=1") and f"bash {SLURM} build gel" in calls[0]
+    # 3 phi x 2 eps RBC gels, rigid and sphere at 2 eps; 2 replicas each: 20 gels
+    assert "--dependency=afterok:101 --array=0-19" in calls[1] and calls[1].endswith(f"{SLURM} case gel")
+    assert "--dependency=afterany:102" in calls[2] and f"bash {SLURM} stage2" in calls[2]
+    assert "20 gels as array 102" in p.stdout
+    assert not (tmp_path / "camp").exists()  # submit builds nothing itself: the build job does
+
+
+def test_slurm_usage_and_bad_stage(tmp_path):
+    p = subprocess.run(["bash", SLURM], env=env(OUT=str(tmp_path)), capture_output=True, text=True)
+    assert p.returncode == 2 and "usage:" in p.stderr
+    p = subprocess.run(["bash", SLURM, "case", "fluid"], env=env(OUT=str(tmp_path)), capture_output=True, text=True)
+    assert p.returncode == 2 and "unknown stage 'fluid'" in p.stderr
