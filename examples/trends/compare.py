@@ -77,6 +77,8 @@ def welch(a, b):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--out", required=True)
+    p.add_argument("--group", help="the report group to compare (e.g. 'rbc phi=0.25'); needed when a sweep "
+                                   "holds several")
     p.add_argument("sweeps", nargs="+", metavar="LABEL=DIR")
     a = p.parse_args(argv)
     sw = []
@@ -84,7 +86,15 @@ def main(argv=None):
         label, sep, d = item.partition("=")
         if not sep or not label or not d:
             raise SystemExit(f"compare.py: expected LABEL=DIR, got {item!r}")
-        sw.append((label, read(d)))
+        rows = read(d)
+        groups = sorted({r.get("group", "") for r in rows})
+        if a.group is not None:
+            rows = [r for r in rows if r.get("group") == a.group]
+            if not rows:
+                raise SystemExit(f"compare.py: {d} has no group {a.group!r} (has {', '.join(groups)})")
+        elif len(groups) > 1:
+            raise SystemExit(f"compare.py: {d} holds groups {', '.join(groups)}: choose one with --group")
+        sw.append((label, rows))
     epss = sorted({float(r["eps"]) for _, rows in sw for r in rows})
     table = []
     ref_label, ref_rows = sw[0]

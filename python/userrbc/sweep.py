@@ -40,6 +40,7 @@ import numpy as np
 
 from .argtypes import json_clean, float_list, nonempty_str, nonneg_float, nonneg_int, open_fraction, positive_float, positive_int
 from .paths import data_root, default_lmp
+from .progress import Progress
 
 __all__ = ["REQUIRED_STYLES", "DECK", "available_styles", "missing_styles", "deck_defaults", "case_vars",
            "vars_text", "read_numbers", "Case", "paper_cases",
@@ -326,32 +327,6 @@ def _next_segment(d):
     return max(segs) + 1 if segs else 0
 
 
-class Progress:
-    """One-line text progress bar on stderr: cases done, current case and its step."""
-
-    def __init__(self, n_cases, stream=None, width=30):
-        self.n, self.stream, self.width = n_cases, stream or sys.stderr, width
-        self.done = 0
-        self.t0 = time.time()
-
-    def show(self, name="", step=None, total=None, note=""):
-        frac = self.done / max(1, self.n)
-        if step is not None and total:
-            frac += min(1.0, step / total) / max(1, self.n)
-        k = int(round(frac * self.width))
-        bar = "#" * k + "-" * (self.width - k)
-        el = time.time() - self.t0
-        eta = el / frac - el if frac > 0.01 else float("nan")
-        cur = f" {name} step {step}/{total}" if step is not None else (f" {name}" if name else "")
-        self.stream.write(f"\r[{bar}] {self.done}/{self.n}{cur}{(' ' + note) if note else ''}"
-                          f" {el / 60:.1f} min" + (f" (~{eta / 60:.0f} min left)" if eta == eta else "") + "   ")
-        self.stream.flush()
-
-    def finish(self):
-        self.stream.write("\n")
-        self.stream.flush()
-
-
 def _log_step(path):
     """Last thermo step printed in a LAMMPS log (first integer column after a 'Step' header)."""
     try:
@@ -364,9 +339,17 @@ def _log_step(path):
         return None
     for line in reversed(tail):
         w = line.split()
-        if w and w[0].isdigit() and len(w) > 3:
-            return int(w[0])
+        if w and w[0].isdigit() and len(w) > 3 and all(_is_number(x) for x in w[1:]):
+            return int(w[0])       # a thermo line: numbers only (not e.g. "236000 atoms in group memb")
     return None
+
+
+def _is_number(x):
+    try:
+        float(x)
+    except ValueError:
+        return False
+    return True
 
 
 def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extra_vars=None, timeout=None) -> bool:
@@ -465,7 +448,7 @@ def run_sweep(cases, out, lmp, np_=2, mpirun="mpirun", fluid_density=3.0, deck_o
     if analyse and not dry_run:
         from .gel.analyse import sweep_report
         try:
-            rep = sweep_report(out)
+            rep = sweep_report(out, progress=stream)
             result["report"] = {"rows": len(rep["rows"]), "figures": rep["figures"]}
         except FileNotFoundError as e:
             result["report_error"] = str(e)

@@ -51,14 +51,38 @@ def test_model_fit_predict_outputs(tmp_path):
     for png in ("f.png", "t.png"):
         assert (d / png).stat().st_size > 5000
     assert len((d / "s.csv").read_text().splitlines()) > 100
-    p = run("predict", "--fibrinogen", 150, 300, 450, "--csv", d / "p.csv", "--json", d / "p.json",
-            "--png", d / "p.png")
+    p = run("predict", "--fibrinogen", 150, 300, 450, "--table", "illustrative", "--csv", d / "p.csv",
+            "--json", d / "p.json", "--png", d / "p.png")
     assert p.returncode == 0, p.stderr
     pj = json.loads((d / "p.json").read_text())
     assert "Brust" in pj["assumptions"]["fibrinogen_to_eps"]
     esr = [q["westergren_1h_mm"] for q in pj["predictions"]]
     assert esr == sorted(esr) and esr[0] > 0
     assert (d / "p.png").stat().st_size > 5000
+    assert "illustrative" in pj["assumptions"]["structure_table"]
+
+
+def test_table_then_predict_with_paper_curves(tmp_path):
+    d = tmp_path
+    (d / "rep").mkdir()
+    (d / "rep" / "table.csv").write_text(
+        "case,n_replicas,group,kind,phi,eps,static,mean_l,mean_l_ci95,k,k_ci95\n"
+        "a,3,rbc phi=0.35,rbc,0.35,0,False,5.0,0.1,0.30,0.05\n"
+        "b,3,rbc phi=0.35,rbc,0.35,2.5,False,5.5,0.2,0.45,0.08\n"
+        "c,3,rbc phi=0.35,rbc,0.35,4.4,False,5.9,0.2,0.60,0.10\n")
+    p = run("table", d / "rep", "-o", d / "s.csv", "--note", "test campaign")
+    assert p.returncode == 0, p.stderr
+    assert (d / "s.csv").read_text().startswith("# test campaign\nphi,eps,l,l_ci95,k,k_ci95,n\n0.35,0,5,")
+    p = run("predict", "--fibrinogen", 74, 147, 295, "--table", d / "s.csv", "--paper-curves",
+            "--json", d / "p.json", "--png", d / "p.png")
+    assert p.returncode == 0, p.stderr
+    pj = json.loads((d / "p.json").read_text())
+    assert pj["assumptions"]["structure_kind"] == "k"
+    g = [q["gamma"] for q in pj["predictions"]]
+    # gamma ~ 1/k: k doubles from eps 0 to 4.4
+    assert g[0] > g[1] > g[2] and (d / "p.png").stat().st_size > 5000
+    p = run("predict", "--fibrinogen", 100, "--table", "illustrative", "--use", "k")
+    assert p.returncode == 2 and "pore sizes only" in p.stderr
 
 
 def test_fit_minutes_csv_and_several_samples(tmp_path):

@@ -188,3 +188,12 @@ def test_implicit_protocol_real_run_resumes(tmp_path):
     assert "USER-RBC suspension run complete" in open(flow / "one" / "log.lammps.0").read()
     with pytest.raises(ValueError, match="no finished gel run"):
         W.prepare_case(W.Case("two", "rbc", 0.1, 2.5, False, 12.0, "two"), str(flow), from_gel=str(out))
+
+
+def test_log_step_reads_thermo_lines_only(tmp_path):
+    """The progress bar's step: the last thermo line, not a count such as "236000 atoms in group memb"."""
+    log = tmp_path / "log.lammps.0"
+    log.write_text("Step Temp E_pair TotEng\n       0   1.0  -2.0  -1.0\n     500   1.1  -2.1  -1.1\n"
+                   "Loop time of 8.2 on 2 procs for 500 steps with 236000 atoms\n"
+                   "236000 atoms in group memb\n")
+    assert W._log_step(str(log)) == 500

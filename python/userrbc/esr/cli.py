@@ -293,12 +293,20 @@ def cmd_network(a):
 
 # ---------------------------------------------------------------- predict
 def cmd_predict(a):
-    from .predict import Predictor, FibrinogenEpsilonMap, read_structure_table
+    from .predict import Predictor, FibrinogenEpsilonMap, read_structure_table, campaign_table, illustrative_table
     _outdir_ok(a.csv, a.json, a.png)
     fmap = FibrinogenEpsilonMap(mode=a.map, ref_fibrinogen_mgdl=a.map_ref_fibrinogen, ref_eps_kbt=a.map_ref_eps,
                                 eps_per_mgdl=a.eps_per_mgdl)
-    table = read_structure_table(a.table, extrapolate=a.extrapolate) if a.table else None
-    pred = Predictor(fib_map=fmap, table=table, phys=_phys(a), phim=a.phim, t0=a.t0, gamma_ref=a.gamma_ref,
+    phys = _phys(a)
+    if a.table == "illustrative":
+        if a.use == "k" or a.phi is not None:
+            raise ESRError("the illustrative table has pore sizes only, at no phi (drop --use k / --phi)")
+        table = illustrative_table()
+    elif a.table == "campaign":
+        table = campaign_table(kind=a.use or "k", phi=a.phi, phi0=phys.phi0, extrapolate=a.extrapolate)
+    else:
+        table = read_structure_table(a.table, extrapolate=a.extrapolate, kind=a.use, phi=a.phi)
+    pred = Predictor(fib_map=fmap, table=table, phys=phys, phim=a.phim, t0=a.t0, gamma_ref=a.gamma_ref,
                      fib_ref=a.gamma_ref_fibrinogen, kappa0=a.kappa0)
     if a.t_end_s <= 0:
         raise ESRError("--t-end-s must be > 0")
@@ -310,7 +318,8 @@ def cmd_predict(a):
         _write_json(a.json, {"assumptions": pred.describe(), "predictions": preds})
     if a.png:
         from .plotting import plot_predictions
-        plot_predictions(preds, a.png)
+        plot_predictions(preds, a.png, paper=phys if a.paper_curves else None,
+                         title=f"structure: {table.source}")
     for p in scal:
         print(f"{p['fibrinogen_mgdl']:g} mg/dl: eps={p['eps_kbt']:.3g} kBT, gamma={p['gamma']:.4g}, "
               f"phi_m={p['phim']:g}, t0={p['t0_s']:.0f} s, v0={p['v0_um_s']:.3g} um/s, "
@@ -318,11 +327,19 @@ def cmd_predict(a):
     return 0
 
 
+def cmd_table(a):
+    from .predict import structure_table_from_reports
+    _outdir_ok(a.output)
+    rows = structure_table_from_reports(a.report, a.output, note=a.note or "")
+    print(f"{a.output}: {len(rows)} rows (phi, eps) from {', '.join(a.report)}")
+    return 0
+
+
 # ---------------------------------------------------------------- parser
 def build_parser():
     p = _Parser(prog=PROG, description="ESR gel-collapse model, fits, cuvette and network image analysis, "
                                        "prediction (seed paper §II-IV).")
-    sub = p.add_subparsers(dest="cmd", metavar="{model,fit,cuvette,network,predict}", parser_class=_Parser)
+    sub = p.add_subparsers(dest="cmd", metavar="{model,fit,cuvette,network,predict,table}", parser_class=_Parser)
 
     def outs(q, png_help="picture (PNG)"):
         q.add_argument("--csv", help="numbers as CSV")
@@ -384,7 +401,15 @@ def build_parser():
 
     r = sub.add_parser("predict", help="fibrinogen -> eps -> pore size/permeability -> gamma -> h(t), ESR")
     r.add_argument("--fibrinogen", type=finite_float, nargs="+", required=True, help="fibrinogen, mg/dl")
-    r.add_argument("--table", help="CSV from a simulation sweep: columns eps,l (um) or eps,k")
+    r.add_argument("--table", default="campaign",
+                   help="structure table: 'campaign' (default: examples/trends/campaign/structure.csv), "
+                        "'illustrative' (hand-drawn, not data), or a CSV with eps and l (um) and/or k, "
+                        "or a sweep report's table.csv")
+    r.add_argument("--use", choices=["l", "k"], help="structure quantity: k (default where present) or l")
+    r.add_argument("--phi", type=finite_float,
+                   help="the table's phi to use (default for the campaign: closest to --phi0)")
+    r.add_argument("--paper-curves", action="store_true",
+                   help="draw the paper's fitted h(t) (74, 147, 295 mg/dl) beside the predictions")
     r.add_argument("--extrapolate", action="store_true", help="allow eps outside the table (linear)")
     r.add_argument("--map", choices=["linear", "interp"], default="linear", help="fibrinogen->energy law")
     r.add_argument("--map-ref-fibrinogen", type=finite_float, default=450.0, help="fibrinogen mapped to --map-ref-eps")
@@ -399,6 +424,13 @@ def build_parser():
     _add_phys(r)
     outs(r, "predicted plasma layer vs t (PNG)")
     r.set_defaults(func=cmd_predict)
+
+    t = sub.add_parser("table", help="compact structure table (phi, eps, l, k with 95%% intervals) from sweep "
+                                     "reports, for predict --table")
+    t.add_argument("report", nargs="+", help="sweep report directories (or their table.csv); first one wins")
+    t.add_argument("-o", "--output", required=True, help="CSV to write")
+    t.add_argument("--note", help="provenance written as # comment lines")
+    t.set_defaults(func=cmd_table)
     return p
 
 

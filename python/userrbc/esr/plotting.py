@@ -102,17 +102,31 @@ def plot_network_summary(rows, results, path):
     _save(fig, path)
 
 
-def plot_predictions(preds, path):
-    """Predicted plasma-layer height against time for several fibrinogen levels."""
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for p in preds:
-        ax.plot(p["t_s"] / 60, p["h0_mm"] - p["h_mm"],
+def plot_predictions(preds, path, paper=None, title=None):
+    """Predicted plasma-layer height against time for several fibrinogen levels; with ``paper`` (the
+    PhysicalParams of the predictions) also the h(t) of the paper's fitted parameters, dashed."""
+    from .model import CollapseModel, PAPER_SETS
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for n, p in enumerate(preds):
+        c = f"C{n % 10}"
+        ax.plot(p["t_s"] / 60, p["h0_mm"] - p["h_mm"], color=c,
                 label=f"{p['fibrinogen_mgdl']:g} mg/dl: eps={p['eps_kbt']:.2f} kBT, gamma={p['gamma']:.3g}, "
                       f"ESR={p['westergren_1h_mm']:.1f} mm/h")
+    if paper is not None:
+        t = preds[0]["t_s"] if preds else np.linspace(0.0, 3 * 3600.0, 181)
+        same = {float(p["fibrinogen_mgdl"]): n for n, p in enumerate(preds)}
+        for n, fib in enumerate(sorted(PAPER_SETS)):
+            m = CollapseModel(PAPER_SETS[fib], paper)
+            c = f"C{same[float(fib)] % 10}" if float(fib) in same else f"C{(n + len(preds)) % 10}"
+            ax.plot(t / 60, 1e3 * (m.phys.h0 - m.height(t)), color=c, ls="--", lw=1.2,
+                    label=f"paper fit {fib} mg/dl: gamma={PAPER_SETS[fib].gamma:g}, phi_m={PAPER_SETS[fib].phim:g}, "
+                          f"ESR={m.westergren_mm(3600.0):.1f} mm/h")
     ax.axvline(60, color="gray", lw=0.6, ls="--")
     ax.set_xlabel("t (min)")
     ax.set_ylabel(r"plasma layer $\Delta h$ (mm)")
-    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title, fontsize=7)
+    ax.legend(fontsize=6.5)
     _save(fig, path)
 
 

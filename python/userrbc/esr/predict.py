@@ -13,12 +13,16 @@ Chain and its assumptions (each step overridable):
    With the linear law this is eps = c / 90 mg/dl, so the physiological
    fibrinogen range 180-450 mg/dl maps to eps = 2-5 kBT, the range the seed's
    simulations assign to physiological aggregation forces (2-6 pN).
-3. **epsilon -> structure.**  A table of the mean pore size <l>(eps) (columns
-   ``eps,l``) or of the permeability k(eps) (columns ``eps,k``), e.g. from the
-   simulation sweep analysis; interpolated linearly, no extrapolation unless
-   asked.  Without a table the built-in :data:`DEFAULT_PORE_TABLE` is used:
-   it is an **illustrative placeholder** with the trend of Fig. 4(e) (pore
-   size rising with eps), *not* digitised simulation data.
+3. **epsilon -> structure.**  A table of the mean pore size <l>(eps) (column
+   ``l``, um) and/or the permeability k(eps) (column ``k``), interpolated
+   linearly, no extrapolation unless asked.  The default is the trend
+   campaign's table (:data:`CAMPAIGN_TABLE`, ``examples/trends/campaign/
+   structure.csv``: the two-stage campaign of examples/trends, RBCs at
+   phi = 0.25 and 0.35, 16 um boxes, 12 s gels; k by default, at the campaign
+   phi closest to the cuvette's hematocrit).  A sweep report's ``table.csv``
+   can be given directly (its ``rbc`` rows, flowing cases).  The old
+   :data:`ILLUSTRATIVE_PORE_TABLE` (the trend of Fig. 4(e) drawn by hand, not
+   data) is still there by name (``--table illustrative``).
 4. **structure -> gamma.**  gamma = kappa0 / R^2 with pore size a = R r_RBC.
    Taking a proportional to <l> (and k proportional to a^2, Fig. 4f):
    gamma(eps) = gamma_ref * (l(eps_ref)/l(eps))^2, or gamma_ref * k(eps_ref)/k(eps).
@@ -39,21 +43,26 @@ Chain and its assumptions (each step overridable):
 from dataclasses import dataclass, field
 import csv
 import math
+import os
 
 import numpy as np
 
 from .errors import ESRError
 from .model import CollapseModel, GelParams, PhysicalParams, PAPER_SETS
 
-__all__ = ["BRUST_2014", "FibrinogenEpsilonMap", "StructureTable", "DEFAULT_PORE_TABLE", "Predictor",
-           "read_structure_table", "default_t0"]
+__all__ = ["BRUST_2014", "FibrinogenEpsilonMap", "StructureTable", "ILLUSTRATIVE_PORE_TABLE", "CAMPAIGN_TABLE",
+           "Predictor", "read_structure_table", "campaign_table", "illustrative_table", "structure_table_from_reports",
+           "default_t0"]
 
 #: Brust et al. 2014: (fibrinogen mg/ml, aggregation energy uJ/m^2)
 BRUST_2014 = ((0.0, 0.0), (1.0, 1.78), (4.0, 3.56), (6.5, 4.89))
 
-#: ILLUSTRATIVE default <l>(eps) (eps in kBT, <l> in um): trend of Fig. 4(e), not digitised data.
-DEFAULT_PORE_TABLE = ((0.0, 2.0), (1.0, 2.2), (2.0, 2.5), (2.5, 2.7), (3.0, 2.9), (4.0, 3.3), (4.4, 3.5),
+#: ILLUSTRATIVE <l>(eps) (eps in kBT, <l> in um): trend of Fig. 4(e) drawn by hand, not data. Opt-in only.
+ILLUSTRATIVE_PORE_TABLE = ((0.0, 2.0), (1.0, 2.2), (2.0, 2.5), (2.5, 2.7), (3.0, 2.9), (4.0, 3.3), (4.4, 3.5),
                       (5.0, 3.7), (6.0, 4.0), (8.0, 4.6))
+
+#: The trend campaign's structure table, relative to the data root (userrbc.paths): phi,eps,l,l_ci95,k,k_ci95,n
+CAMPAIGN_TABLE = os.path.join("examples", "trends", "campaign", "structure.csv")
 
 
 @dataclass
@@ -114,7 +123,7 @@ class StructureTable:
     eps: np.ndarray
     value: np.ndarray
     kind: str = "l"
-    source: str = "built-in illustrative pore-size table"
+    source: str = "structure table"
     extrapolate: bool = False
 
     def __post_init__(self):
@@ -152,8 +161,17 @@ class StructureTable:
         return (vr / v) ** 2 if self.kind == "l" else vr / v
 
 
-def read_structure_table(path, extrapolate=False):
-    """CSV with header eps,l (pore size, um) or eps,k (permeability) -> StructureTable."""
+def _truthy(v):
+    return str(v).strip().lower() in ("1", "true", "yes")
+
+
+def read_structure_table(path, extrapolate=False, kind=None, phi=None):
+    """Structure table -> StructureTable.
+
+    A CSV whose header holds ``eps`` and ``l`` (pore size, um) and/or ``k`` (permeability), optionally ``phi``;
+    or a sweep report's ``table.csv`` (``mean_l`` is read as ``l``; only its ``rbc``, non-static rows).
+    ``kind`` picks ``l`` or ``k`` (default: ``k`` if the table has it); with several ``phi`` in the table,
+    ``phi`` picks one (required then)."""
     try:
         with open(path, newline="") as fh:
             rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
@@ -162,25 +180,113 @@ def read_structure_table(path, extrapolate=False):
     if not rows:
         raise ESRError(f"{path}: empty table")
     head = [h.strip().lower() for h in rows[0]]
+    report = "mean_l" in head and "group" in head
+    if report:
+        head = ["l" if h == "mean_l" else h for h in head]
     if "eps" not in head:
-        raise ESRError(f"{path}: header must contain 'eps' and 'l' or 'k', got {rows[0]}")
+        raise ESRError(f"{path}: header must contain 'eps' and 'l' (pore size) or 'k' (permeability), got {rows[0]}")
     kinds = [k for k in ("l", "k") if k in head]
-    if len(kinds) != 1:
-        raise ESRError(f"{path}: header must contain exactly one of 'l' (pore size) or 'k' (permeability), got {rows[0]}")
-    kind = kinds[0]
-    ie, iv = head.index("eps"), head.index(kind)
-    eps, val = [], []
+    if not kinds:
+        raise ESRError(f"{path}: header must contain 'l' (pore size) or 'k' (permeability), got {rows[0]}")
+    if kind is None:
+        kind = "k" if "k" in kinds else "l"
+    if kind not in ("l", "k"):
+        raise ESRError(f"structure kind must be 'l' or 'k', got {kind!r}")
+    if kind not in kinds:
+        raise ESRError(f"{path}: no '{kind}' column (has {', '.join(kinds)})")
+    recs = []
     for n, r in enumerate(rows[1:], 2):
         if len(r) != len(head):
             raise ESRError(f"{path}: line {n}: expected {len(head)} fields, got {len(r)}")
+        d = dict(zip(head, (x.strip() for x in r)))
+        if report and (d.get("kind") != "rbc" or _truthy(d.get("static", ""))):
+            continue
         try:
-            eps.append(float(r[ie]))
-            val.append(float(r[iv]))
+            recs.append((float(d["eps"]), float(d[kind]), float(d["phi"]) if "phi" in d else None, n))
         except ValueError:
             raise ESRError(f"{path}: line {n}: cannot read {r} as numbers")
-    order = np.argsort(eps)
-    return StructureTable(np.array(eps)[order], np.array(val)[order], kind=kind, source=str(path),
+    phis = sorted({q[2] for q in recs if q[2] is not None})
+    where = ""
+    if phi is not None:
+        if "phi" not in head:
+            raise ESRError(f"{path}: no 'phi' column to choose phi = {phi:g} from")
+        recs = [q for q in recs if abs(q[2] - phi) < 1e-9]
+        if not recs:
+            raise ESRError(f"{path}: no rows at phi = {phi:g} (has {', '.join(f'{x:g}' for x in phis)})")
+        where = f", phi = {phi:g}"
+    elif len(phis) > 1:
+        raise ESRError(f"{path}: rows at phi = {', '.join(f'{x:g}' for x in phis)}: choose one (phi / --phi)")
+    eps = np.array([q[0] for q in recs])
+    val = np.array([q[1] for q in recs])
+    order = np.argsort(eps, kind="stable")
+    return StructureTable(eps[order], val[order], kind=kind, source=f"{path} ({kind}{where})",
                           extrapolate=extrapolate)
+
+
+def campaign_table(kind="k", phi=None, phi0=None, extrapolate=False, root=None):
+    """The committed trend-campaign table (:data:`CAMPAIGN_TABLE`); phi defaults to the table's phi closest to
+    ``phi0`` (the cuvette's hematocrit), or its largest phi without one."""
+    from .. import paths
+    path = os.path.join(root or paths.data_root(), CAMPAIGN_TABLE)
+    if not os.path.isfile(path):
+        raise ESRError(f"{path}: the trend campaign's table is missing (examples/trends/README.md makes it); "
+                       "give --table")
+    if phi is None:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(r for r in fh if not r.lstrip().startswith("#")))
+        phis = sorted({float(r["phi"]) for r in rows})
+        if not phis:
+            raise ESRError(f"{path}: empty table")
+        phi = phis[-1] if phi0 is None else min(phis, key=lambda x: abs(x - phi0))
+    t = read_structure_table(path, extrapolate=extrapolate, kind=kind, phi=phi)
+    t.source = f"trend campaign {t.source}"
+    return t
+
+
+def illustrative_table():
+    """The hand-drawn trend of Fig. 4(e) (not data); only when asked for by name."""
+    e, l = zip(*ILLUSTRATIVE_PORE_TABLE)
+    return StructureTable(np.array(e), np.array(l), "l", source="illustrative pore-size table (not data)")
+
+
+STRUCTURE_COLUMNS = ("phi", "eps", "l", "l_ci95", "k", "k_ci95", "n")
+
+
+def structure_table_from_reports(reports, out, note=""):
+    """Write the compact structure table (:data:`STRUCTURE_COLUMNS`) from sweep reports' ``table.csv`` files:
+    their ``rbc`` flowing rows that have a permeability; the first report that has a (phi, eps) wins."""
+    seen, out_rows = set(), []
+    for rep in reports:
+        path = os.path.join(rep, "table.csv") if os.path.isdir(rep) else rep
+        try:
+            with open(path, newline="") as fh:
+                rows = list(csv.DictReader(fh))
+        except FileNotFoundError:
+            raise ESRError(f"{path}: no such file")
+        for r in rows:
+            if r.get("kind") != "rbc" or _truthy(r.get("static", "")):
+                continue
+            try:
+                key = (float(r["phi"]), float(r["eps"]))
+                k = float(r["k"])
+            except (KeyError, ValueError):
+                raise ESRError(f"{path}: not a sweep report table (needs kind, static, phi, eps, mean_l, k)")
+            if key in seen or not math.isfinite(k):
+                continue
+            seen.add(key)
+            out_rows.append((key[0], key[1], float(r["mean_l"]), float(r.get("mean_l_ci95") or "nan"), k,
+                             float(r.get("k_ci95") or "nan"), int(float(r.get("n_replicas") or 1))))
+    if not out_rows:
+        raise ESRError(f"no flowing rbc rows with a permeability in {', '.join(map(str, reports))}")
+    out_rows.sort()
+    with open(out, "w", newline="") as fh:
+        for line in note.splitlines():
+            fh.write(f"# {line}\n")
+        w = csv.writer(fh)
+        w.writerow(STRUCTURE_COLUMNS)
+        for r in out_rows:
+            w.writerow([f"{r[0]:g}", f"{r[1]:g}", f"{r[2]:.4g}", f"{r[3]:.2g}", f"{r[4]:.4g}", f"{r[5]:.2g}", r[6]])
+    return out_rows
 
 
 def default_t0(fib_mgdl):
@@ -202,12 +308,11 @@ class Predictor:
     kappa0: float = None         # absolute: gamma = kappa0 (r_RBC / <l>)^2 (pore-size table only)
 
     def __post_init__(self):
-        if self.table is None:
-            e, l = zip(*DEFAULT_PORE_TABLE)
-            self.table = StructureTable(np.array(e), np.array(l), "l")
         self.phys.validate()
         if not self.phys.phi0 < self.phim < 1:
             raise ESRError(f"phi_m ({self.phim}) must lie between phi0 ({self.phys.phi0}) and 1")
+        if self.table is None:
+            self.table = campaign_table(phi0=self.phys.phi0)
         if self.kappa0 is not None:
             if self.table.kind != "l":
                 raise ESRError("an absolute kappa0 needs a pore-size table (eps,l), not a permeability table")

@@ -23,6 +23,7 @@ import time
 
 import numpy as np
 
+from ..progress import Progress
 from . import contact as C
 from . import dumps as D
 from . import percolation as P
@@ -358,20 +359,32 @@ def fit_groups(rows) -> dict:
     return fits
 
 
-def sweep_report(sweep_dir, reanalyse=False, figures=True, **kw) -> dict:
+def _stale(d, reanalyse):
+    aj = os.path.join(d, "analysis", "analysis.json")
+    return reanalyse or not os.path.exists(aj) or os.path.getmtime(aj) < _newest_output(d)
+
+
+def sweep_report(sweep_dir, reanalyse=False, figures=True, progress=None, **kw) -> dict:
     """Analyse (if needed) every case directory under ``sweep_dir`` and write report/replicas.csv (one row per
     run), report/table.{csv,json} (one row per case: replica means and 95 % intervals) and the sweep figures.
+    The analyses show a progress bar with an ETA on ``progress`` (default stderr).
     Returns {'rows', 'replica_rows', 'fits', 'figures'}."""
     cases = sorted(d for d in glob.glob(os.path.join(sweep_dir, "*")) if os.path.exists(os.path.join(d, "case.json")))
     if not cases:
         raise FileNotFoundError(f"{sweep_dir}: no case directories (with case.json)")
     reps, chords = [], {}
+    stale = {d for d in cases if _stale(d, reanalyse)}
+    todo = [d for d in cases if d in stale and case_files(d, "dump.cells")]
+    pr = Progress(len(todo), progress) if todo else None
     for d in cases:
         aj = os.path.join(d, "analysis", "analysis.json")
-        if reanalyse or not os.path.exists(aj) or os.path.getmtime(aj) < _newest_output(d):
-            if not case_files(d, "dump.cells"):
-                continue
+        if d in stale:
+            if d not in todo:
+                continue                                    # nothing to analyse yet
+            pr.show(os.path.basename(d), note="analysing")
             a = analyse_case(d, figures=figures, **kw)
+            pr.done += 1
+            pr.show(os.path.basename(d), note="analysed")
         else:
             with open(aj) as fh:
                 a = json.load(fh)
@@ -383,6 +396,8 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, **kw) -> dict:
                 lengths = np.array([float(x["length"]) for x in csv.DictReader(fh) if x.get("spanning", "0") != "1"])
             key = (r["group"], r["eps"])
             chords[key] = np.concatenate([chords[key], lengths]) if key in chords else lengths
+    if pr:
+        pr.finish()
     rep = os.path.join(sweep_dir, "report")
     os.makedirs(rep, exist_ok=True)
     reps.sort(key=lambda r: (r["group"], r["eps"], r["replica"]))

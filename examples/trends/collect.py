@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Collect a finished trend campaign (run_campaign.sh) into a directory to commit, and draw its figures.
+
+    /usr/bin/python3 examples/trends/collect.py runs/trends examples/trends/campaign [--log campaign.log]
+
+Copies (never restarts, dumps or data files):
+  gel/ and flow/   each report's table.csv, replicas.csv, trends.csv, table.json and figures
+  logs/gel|flow/   every case's LAMMPS log (<case>.log) and case.json (<case>.json)
+  claims.md/csv, structure.csv (the esr predict table)
+and draws
+  trends.png       k(eps), <l>(eps) flowing and static, p_phi(eps), <l>(eps) of RBCs/rigid/spheres, k against
+                   <l>^2 with the fit, the paired changes from eps = 0 (95 % intervals over replicas)
+  snapshots.png    replica 0 of every eps at phi = 0.25 (end of stage 2), cells coloured by cluster
+  esr.png          esr predict at 74, 147 and 295 mg/dl from structure.csv beside the paper's fitted h(t)
+  MANIFEST.md      date, machine, commit, wall time and core-hours (from the campaign log), what is where
+"""
+import argparse
+import csv
+import datetime
+import glob
+import json
+import os
+import platform
+import re
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "python"))
+
+REPORT_FILES = ("table.csv", "replicas.csv", "trends.csv", "table.json")
+
+
+def read_rows(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def read_rows_commented(path):
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(ln for ln in fh if not ln.lstrip().startswith("#")))
+
+
+def num(r, k):
+    try:
+        return float(r.get(k, "nan"))
+    except (TypeError, ValueError):
+        return float("nan")
+
+
+def in_group(r, group):
+    """group 'kind phi=X': the flowing (non-static) rows of that kind at phi X (report names write 0.2 as 0.20)."""
+    kind, phi = group.split(" phi=")
+    return (r.get("kind") == kind and abs(num(r, "phi") - float(phi)) < 1e-9
+            and str(r.get("static", "")).lower() not in ("1", "true"))
+
+
+def series(rows, group, y):
+    rr = sorted((r for r in rows if in_group(r, group)), key=lambda r: num(r, "eps"))
+    return (np.array([num(r, "eps") for r in rr]), np.array([num(r, y) for r in rr]),
+            np.array([num(r, y + "_ci95") for r in rr]))
+
+
+def copy_reports(out, dest):
+    for stage in ("gel", "flow"):
+        src = os.path.join(out, stage, "report")
+        if not os.path.isdir(src):
+            raise SystemExit(f"collect: {src} missing: the campaign has not finished")
+        d = os.path.join(dest, stage)
+        os.makedirs(d, exist_ok=True)
+        for f in REPORT_FILES + tuple(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png"))):
+            if os.path.exists(os.path.join(src, f)):
+                shutil.copy2(os.path.join(src, f), d)
+        logs = os.path.join(dest, "logs", stage)
+        os.makedirs(logs, exist_ok=True)
+        for case in sorted(glob.glob(os.path.join(out, stage, "*", "case.json"))):
+            cdir = os.path.dirname(case)
+            name = os.path.basename(cdir)
+            shutil.copy2(case, os.path.join(logs, name + ".json"))
+            for lg in sorted(glob.glob(os.path.join(cdir, "log.lammps*"))):
+                suffix = lg.rsplit("log.lammps", 1)[1]
+                shutil.copy2(lg, os.path.join(logs, name + (suffix if suffix not in ("", ".0") else "") + ".log"))
+    for f in ("claims.md", "claims.csv", "structure.csv"):
+        if os.path.exists(os.path.join(out, f)):
+            shutil.copy2(os.path.join(out, f), dest)
+
+
+def trends_figure(dest, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    gel = read_rows(os.path.join(dest, "gel", "table.csv"))
+    flow = read_rows(os.path.join(dest, "flow", "table.csv"))
+    fits = json.load(open(os.path.join(dest, "flow", "table.json"))).get("fits_k_A_plus_B_l2", {})
+    fig, axs = plt.subplots(2, 3, figsize=(13, 7.5))
+
+    def eb(ax, rows, group, y, label, **kw):
+        e, v, c = series(rows, group, y)
+        if e.size:
+            ax.errorbar(e, v, yerr=np.where(np.isfinite(c), c, 0), marker="o", capsize=3, label=label, **kw)
+
+    ax = axs[0, 0]
+    for phi in ("0.25", "0.35"):
+        eb(ax, flow, f"rbc phi={phi}", "k", f"φ = {phi}")
+    ax.set(xlabel="ε (kBT)", ylabel="permeability k (µm²)", title="(a) k(ε), stage 2")
+    ax = axs[0, 1]
+    for n, phi in enumerate(("0.25", "0.35")):
+        eb(ax, flow, f"rbc phi={phi}", "mean_l", f"φ = {phi}, flowing", color=f"C{n}")
+        eb(ax, gel, f"rbc phi={phi}", "mean_l", f"φ = {phi}, static (stage 1)", color=f"C{n}", ls="--", mfc="w")
+    ax.set(xlabel="ε (kBT)", ylabel="⟨l⟩ (µm)", title="(b) mean pore size")
+    ax = axs[0, 2]
+    for phi in ("0.2", "0.25", "0.35"):
+        eb(ax, gel, f"rbc phi={phi}", "p_phi", f"φ = {phi}")
+    ax.set(xlabel="ε (kBT)", ylabel="p_φ", title="(c) percolation probability, stage 1", ylim=(-0.05, 1.05))
+    ax = axs[1, 0]
+    for g, lab in (("rbc phi=0.25", "RBC"), ("rigid phi=0.25", "rigid RBC (10× moduli)"),
+                   ("sphere phi=0.25", "spheres")):
+        eb(ax, gel, g, "mean_l", lab)
+    ax.set(xlabel="ε (kBT)", ylabel="⟨l⟩ (µm)", title="(d) φ = 0.25, stage 1 (no flow)")
+    ax = axs[1, 1]
+    for n, phi in enumerate(("0.25", "0.35")):
+        g = f"rbc phi={phi}"
+        rr = [r for r in flow if in_group(r, g)]
+        l = np.array([num(r, "mean_l") for r in rr])
+        k = np.array([num(r, "k") for r in rr])
+        ax.errorbar(l ** 2, k, xerr=2 * l * np.array([num(r, "mean_l_ci95") for r in rr]),
+                    yerr=np.array([num(r, "k_ci95") for r in rr]), fmt="o", capsize=3, color=f"C{n}",
+                    label=f"φ = {phi}")
+        f = next((v for k, v in fits.items() if k.startswith("rbc phi=") and abs(float(k[8:]) - float(phi)) < 1e-9),
+                 {})
+        if isinstance(f.get("B"), (int, float)) and np.isfinite(f["B"]):
+            x = np.linspace(0, 1.1 * np.nanmax(l ** 2), 50)
+            ax.plot(x, f["A"] + f["B"] * x, "--", color=f"C{n}",
+                    label=f"k = {f['A']:.2g} + ({f['B']:.2g} ± {f['B_err']:.1g}, 1σ) ⟨l⟩²")
+    ax.set(xlabel="⟨l⟩² (µm²)", ylabel="k (µm²)", title="(e) k against ⟨l⟩²")
+    ax = axs[1, 2]
+    trends = read_rows(os.path.join(dest, "flow", "trends.csv"))
+    for n, q in enumerate(("k", "mean_l")):
+        for m, phi in enumerate(("0.25", "0.35")):
+            rr = [r for r in trends if in_group(dict(r, kind=r["group"].split()[0],
+                                                     phi=r["group"].split("phi=")[1].split()[0]), f"rbc phi={phi}")
+                  and "static" not in r["group"] and r["quantity"] == q and num(r, "eps_from") == 0.0]
+            rr.sort(key=lambda r: num(r, "eps_to"))
+            x = np.array([num(r, "eps_to") for r in rr]) + 0.08 * (2 * n + m - 1.5)
+            ax.errorbar(x, [num(r, "diff") for r in rr], yerr=[num(r, "ci95") for r in rr], fmt="os"[n],
+                        capsize=3, color=f"C{m}", mfc="w" if n else None,
+                        label=f"Δ{'k (µm²)' if q == 'k' else '⟨l⟩ (µm)'}, φ = {phi}")
+    ax.axhline(0, color="gray", lw=0.6)
+    ax.set(xlabel="ε (kBT)", ylabel="change from ε = 0, paired by replica",
+           title="(f) paired changes (95 % intervals)")
+    for a in axs.flat:
+        a.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def snapshots_figure(out, path, group_prefix="rbc_phi0.25_eps"):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    pics = []
+    for d in sorted(glob.glob(os.path.join(out, "flow", group_prefix + "*"))):
+        name = os.path.basename(d)
+        m = re.fullmatch(re.escape(group_prefix) + r"([0-9.]+)", name)   # replica 0 only
+        png = os.path.join(d, "analysis", "snapshot_clusters.png")
+        if m and os.path.exists(png):
+            pics.append((float(m.group(1)), png))
+    pics.sort()
+    if not pics:
+        return None
+    fig, axs = plt.subplots(1, len(pics), figsize=(3.6 * len(pics), 3.8))
+    for ax, (e, png) in zip(np.atleast_1d(axs), pics):
+        ax.imshow(plt.imread(png))
+        ax.set_title(f"ε = {e:g} kBT", fontsize=10)
+        ax.axis("off")
+    fig.suptitle("φ = 0.25, replica 0, end of stage 2: a 10 µm slab seen along z, cells coloured by cluster",
+                 fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def esr_figure(dest, path):
+    from userrbc.esr.predict import Predictor, read_structure_table
+    from userrbc.esr.model import PhysicalParams
+    from userrbc.esr.plotting import plot_predictions
+    phys = PhysicalParams()
+    st = os.path.join(dest, "structure.csv")
+    phis = sorted({num(r, "phi") for r in read_rows_commented(st)})
+    phi = min(phis, key=lambda x: abs(x - phys.phi0))            # closest to the cuvette's hematocrit
+    table = read_structure_table(st, kind="k", phi=phi)
+    table.source = f"this campaign, k at φ = {phi:g} (structure.csv)"
+    pred = Predictor(table=table, phys=phys)
+    preds = [pred.predict(f) for f in (74.0, 147.0, 295.0)]
+    plot_predictions(preds, path, paper=phys, title=f"structure: {table.source}\n{pred.calibration}")
+    rows = [{k: v for k, v in p.items() if k not in ("t_s", "h_mm")} for p in preds]
+    with open(os.path.splitext(path)[0] + ".csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return path, rows, pred.describe()
+
+
+def wall_time(log):
+    if not log or not os.path.exists(log):
+        return None
+    m = re.findall(r"run_campaign: finished in (\d+) s", open(log, errors="replace").read())
+    return int(m[-1]) if m else None
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("out", help="the campaign directory (run_campaign.sh OUT)")
+    ap.add_argument("dest", help="where to collect (e.g. examples/trends/campaign)")
+    ap.add_argument("--log", help="run_campaign.sh's output (for the wall time)")
+    ap.add_argument("--np", type=int, default=2, help="ranks the campaign ran on (core-hours)")
+    ap.add_argument("--wall-s", type=float, help="the campaign's wall time in s (default: from --log)")
+    ap.add_argument("--machine-note", default="", help="a line on the machine's state (idle, contended, ...)")
+    a = ap.parse_args(argv)
+    os.makedirs(a.dest, exist_ok=True)
+    copy_reports(a.out, a.dest)
+    made = [trends_figure(a.dest, os.path.join(a.dest, "trends.png")),
+            snapshots_figure(a.out, os.path.join(a.dest, "snapshots.png"))]
+    _, esr_rows, assumptions = esr_figure(a.dest, os.path.join(a.dest, "esr.png"))
+    made.append(os.path.join(a.dest, "esr.png"))
+    wall = a.wall_s or wall_time(a.log)
+    if a.log:
+        shutil.copy2(a.log, os.path.join(a.dest, "campaign.log"))
+    rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
+                         text=True).stdout.strip()
+    cpu = next((ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name")), "?")
+    with open(os.path.join(a.dest, "MANIFEST.md"), "w") as fh:
+        fh.write(f"# Trend campaign outputs\n\nCollected {datetime.date.today()} from `{a.out}` at commit {rev}.\n"
+                 f"Machine: {platform.node()}, {os.cpu_count()} cores ({cpu}), {platform.platform()}. "
+                 f"{a.machine_note}\n")
+        if wall:
+            fh.write(f"Wall time {wall} s ({wall / 3600:.2f} h) on {a.np} ranks: "
+                     f"{wall * a.np / 3600:.2f} core-hours.\n")
+        fh.write("\n- `trends.png`, `snapshots.png`, `esr.png` (+ `esr.csv`): the figures (collect.py)\n"
+                 "- `claims.md`, `claims.csv`: the paper's claims, point by point (`gel claims`)\n"
+                 "- `gel/`, `flow/`: the reports of stage 1 and stage 2 (table, replicas, paired trends, figures)\n"
+                 "- `structure.csv`: k and ⟨l⟩ against ε, the default table of `esr predict`\n"
+                 "- `logs/`: every case's LAMMPS log and case.json; `campaign.log`: the runner's progress\n"
+                 f"\nESR prediction assumptions: {json.dumps(assumptions['gamma_calibration'])}\n")
+        for r in esr_rows:
+            fh.write(f"- {r['fibrinogen_mgdl']:g} mg/dl: ε = {r['eps_kbt']:.2f} kBT, γ = {r['gamma']:.3g}, "
+                     f"ESR(1 h) = {r['westergren_1h_mm']:.1f} mm/h\n")
+    for p in made:
+        if p:
+            print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
