@@ -208,6 +208,31 @@ def esr_figure(dest, path):
     return path, rows, pred.describe()
 
 
+LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+
+
+def timings(out, path):
+    """Every case's LAMMPS loop times (all segments): timing.csv and the totals per stage."""
+    rows = []
+    for stage in ("gel", "flow"):
+        for cdir in sorted(glob.glob(os.path.join(out, stage, "*", ""))):
+            wall = core = steps = atoms = 0
+            for lg in sorted(glob.glob(os.path.join(cdir, "log.lammps*"))):
+                for m in LOOP.finditer(open(lg, errors="replace").read()):
+                    t, n, st, at = float(m.group(1)), int(m.group(2)), int(m.group(3)), int(m.group(4))
+                    wall, core, steps, atoms = wall + t, core + t * n, steps + st, max(atoms, at)
+            if steps:
+                rows.append({"stage": stage, "case": os.path.basename(os.path.dirname(cdir)), "atoms": atoms,
+                             "steps": steps, "wall_s": round(wall, 2), "core_s": round(core, 2),
+                             "core_s_per_atom_step": f"{core / (steps * atoms):.3g}"})
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    return {st: (sum(r["wall_s"] for r in rows if r["stage"] == st), sum(r["core_s"] for r in rows if r["stage"] == st),
+                 sum(1 for r in rows if r["stage"] == st)) for st in ("gel", "flow")}
+
+
 def wall_time(log):
     if not log or not os.path.exists(log):
         return None
@@ -230,6 +255,7 @@ def main(argv=None):
             snapshots_figure(a.out, os.path.join(a.dest, "snapshots.png"))]
     _, esr_rows, assumptions = esr_figure(a.dest, os.path.join(a.dest, "esr.png"))
     made.append(os.path.join(a.dest, "esr.png"))
+    tot = timings(a.out, os.path.join(a.dest, "timing.csv"))
     wall = a.wall_s or wall_time(a.log)
     if a.log:
         shutil.copy2(a.log, os.path.join(a.dest, "campaign.log"))
@@ -243,11 +269,15 @@ def main(argv=None):
         if wall:
             fh.write(f"Wall time {wall} s ({wall / 3600:.2f} h) on {a.np} ranks: "
                      f"{wall * a.np / 3600:.2f} core-hours.\n")
+        for st, (w_s, c_s, n) in tot.items():
+            fh.write(f"LAMMPS loop time, stage {'1 (gels)' if st == 'gel' else '2 (k runs)'}: {n} runs, "
+                     f"{w_s / 60:.1f} min wall, {c_s / 3600:.2f} core-hours (`timing.csv`: per case).\n")
         fh.write("\n- `trends.png`, `snapshots.png`, `esr.png` (+ `esr.csv`): the figures (collect.py)\n"
                  "- `claims.md`, `claims.csv`: the paper's claims, point by point (`gel claims`)\n"
                  "- `gel/`, `flow/`: the reports of stage 1 and stage 2 (table, replicas, paired trends, figures)\n"
                  "- `structure.csv`: k and ⟨l⟩ against ε, the default table of `esr predict`\n"
                  "- `logs/`: every case's LAMMPS log and case.json; `campaign.log`: the runner's progress\n"
+                 "- `timing.csv`: every case's atoms, steps, wall and core seconds (LAMMPS loop times)\n"
                  f"\nESR prediction assumptions: {json.dumps(assumptions['gamma_calibration'])}\n")
         for r in esr_rows:
             fh.write(f"- {r['fibrinogen_mgdl']:g} mg/dl: ε = {r['eps_kbt']:.2f} kBT, γ = {r['gamma']:.3g}, "

@@ -556,6 +556,7 @@ def register_cli(subparsers) -> None:
     q = sub.add_parser("report", help="analyse finished cases and write report/ (tables, figures)")
     q.add_argument("--out", type=nonempty_str, default="runs/sweep")
     q.add_argument("--reanalyse", action="store_true")
+    q.add_argument("--jobs", type=positive_int, default=None, help="analyses at a time (default: one per core)")
     q.set_defaults(func=_cli_report)
 
     q = sub.add_parser("styles", help="which USER-RBC styles the deck needs and which exist")
@@ -634,7 +635,7 @@ def _cli_list(a):
 
 def _cli_report(a):
     from .gel.analyse import sweep_report
-    r = sweep_report(a.out, reanalyse=a.reanalyse)
+    r = sweep_report(a.out, reanalyse=a.reanalyse, jobs=a.jobs)
     sys.stdout.write(f"{len(r['rows'])} cases; wrote {os.path.join(a.out, 'report')}\n")
     return 0
 

@@ -134,3 +134,27 @@ def test_sweep_case_records_the_rule(tmp_path):
         assert info["contact_cutoff"] == pytest.approx(dist)
         assert info["contact"]["adhesive"] == (eps > 0)
         assert C.rule_from_case(info).distance == pytest.approx(dist)
+
+
+def test_sweep_report_in_parallel_equals_serial(tmp_path):
+    """sweep_report(jobs=2) analyses the cases in two processes and writes the same replica table as jobs=1."""
+    from userrbc.gel.analyse import sweep_report
+
+    s = S.build_suspension(box=16.0, phi=0.1, kind="rbc", fluid_density=0.0, eps=0.0, seed=2)
+    X = np.asarray(s.cells)
+    tables = []
+    for jobs in (1, 2):
+        root = tmp_path / f"jobs{jobs}"
+        for n, eps in enumerate((0.0, 2.5, 4.4)):
+            d = root / f"rbc_phi0.10_eps{eps:g}"
+            d.mkdir(parents=True)
+            frames = [(100 * k, X + 0.02 * np.random.default_rng(10 * n + k).standard_normal(X.shape))
+                      for k in range(3)]
+            write_xu_dump(d / "dump.cells.0", frames, s.L)
+            json.dump({"kind": "rbc", "phi": 0.1, "eps": eps, "static": True, "group": "g", "n_cells": s.n_cells,
+                       "template_mol": os.path.join(ROOT, "potentials", "rbc_500.mol"), "contact_cutoff": 1.2,
+                       "deck": {"sigma": 0.6, "rc": 1.2}}, open(d / "case.json", "w"))
+        rep = sweep_report(str(root), figures=False, jobs=jobs, discard=0.0, n_slices=2, n_lines=10, grid=16)
+        assert len(rep["replica_rows"]) == 3
+        tables.append((root / "report" / "replicas.csv").read_text())
+    assert tables[0] == tables[1]

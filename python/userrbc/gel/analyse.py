@@ -364,10 +364,38 @@ def _stale(d, reanalyse):
     return reanalyse or not os.path.exists(aj) or os.path.getmtime(aj) < _newest_output(d)
 
 
-def sweep_report(sweep_dir, reanalyse=False, figures=True, progress=None, **kw) -> dict:
+def _analyse_all(todo, jobs, progress, **kw) -> dict:
+    """{case_dir: analysis} of every case in ``todo``, ``jobs`` at a time (processes; default: the cores), with a
+    progress bar and ETA on ``progress``."""
+    if not todo:
+        return {}
+    jobs = max(1, min(len(todo), jobs or os.cpu_count() or 1))
+    pr = Progress(len(todo), progress)
+    out = {}
+    if jobs == 1:
+        for d in todo:
+            pr.show(os.path.basename(d), note="analysing")
+            out[d] = analyse_case(d, **kw)
+            pr.done += 1
+            pr.show(os.path.basename(d), note="analysed")
+    else:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+        pr.show(note=f"analysing on {jobs} processes")
+        with ProcessPoolExecutor(jobs) as ex:
+            futs = {ex.submit(analyse_case, d, **kw): d for d in todo}
+            for f in as_completed(futs):
+                out[futs[f]] = f.result()
+                pr.done += 1
+                pr.show(os.path.basename(futs[f]), note="analysed")
+    pr.finish()
+    return out
+
+
+def sweep_report(sweep_dir, reanalyse=False, figures=True, progress=None, jobs=None, **kw) -> dict:
     """Analyse (if needed) every case directory under ``sweep_dir`` and write report/replicas.csv (one row per
     run), report/table.{csv,json} (one row per case: replica means and 95 % intervals) and the sweep figures.
-    The analyses show a progress bar with an ETA on ``progress`` (default stderr).
+    The analyses run ``jobs`` at a time (default: one per core) and show a progress bar with an ETA on
+    ``progress`` (default stderr).
     Returns {'rows', 'replica_rows', 'fits', 'figures'}."""
     cases = sorted(d for d in glob.glob(os.path.join(sweep_dir, "*")) if os.path.exists(os.path.join(d, "case.json")))
     if not cases:
@@ -375,16 +403,13 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, progress=None, **kw) 
     reps, chords = [], {}
     stale = {d for d in cases if _stale(d, reanalyse)}
     todo = [d for d in cases if d in stale and case_files(d, "dump.cells")]
-    pr = Progress(len(todo), progress) if todo else None
+    done = _analyse_all(todo, jobs, progress, figures=figures, **kw)
     for d in cases:
         aj = os.path.join(d, "analysis", "analysis.json")
         if d in stale:
-            if d not in todo:
+            if d not in done:
                 continue                                    # nothing to analyse yet
-            pr.show(os.path.basename(d), note="analysing")
-            a = analyse_case(d, figures=figures, **kw)
-            pr.done += 1
-            pr.show(os.path.basename(d), note="analysed")
+            a = done[d]
         else:
             with open(aj) as fh:
                 a = json.load(fh)
@@ -396,8 +421,6 @@ def sweep_report(sweep_dir, reanalyse=False, figures=True, progress=None, **kw) 
                 lengths = np.array([float(x["length"]) for x in csv.DictReader(fh) if x.get("spanning", "0") != "1"])
             key = (r["group"], r["eps"])
             chords[key] = np.concatenate([chords[key], lengths]) if key in chords else lengths
-    if pr:
-        pr.finish()
     rep = os.path.join(sweep_dir, "report")
     os.makedirs(rep, exist_ok=True)
     reps.sort(key=lambda r: (r["group"], r["eps"], r["replica"]))
