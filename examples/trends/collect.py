@@ -225,8 +225,9 @@ def timings(out, path):
                 rows.append({"stage": stage, "case": os.path.basename(os.path.dirname(cdir)), "atoms": atoms,
                              "steps": steps, "wall_s": round(wall, 2), "core_s": round(core, 2),
                              "core_s_per_atom_step": f"{core / (steps * atoms):.3g}"})
+    cols = ["stage", "case", "atoms", "steps", "wall_s", "core_s", "core_s_per_atom_step"]
     with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w = csv.DictWriter(fh, fieldnames=cols)
         w.writeheader()
         w.writerows(rows)
     return {st: (sum(r["wall_s"] for r in rows if r["stage"] == st), sum(r["core_s"] for r in rows if r["stage"] == st),
@@ -267,9 +268,11 @@ def main(argv=None):
                  f"Machine: {platform.node()}, {os.cpu_count()} cores ({cpu}), {platform.platform()}. "
                  f"{a.machine_note}\n")
         if wall:
-            fh.write(f"Wall time {wall} s ({wall / 3600:.2f} h) on {a.np} ranks: "
+            fh.write(f"Wall time {wall:.0f} s ({wall / 3600:.2f} h) on {a.np} ranks: "
                      f"{wall * a.np / 3600:.2f} core-hours.\n")
         for st, (w_s, c_s, n) in tot.items():
+            if not n:
+                continue
             fh.write(f"LAMMPS loop time, stage {'1 (gels)' if st == 'gel' else '2 (k runs)'}: {n} runs, "
                      f"{w_s / 60:.1f} min wall, {c_s / 3600:.2f} core-hours (`timing.csv`: per case).\n")
         fh.write("\n- `trends.png`, `snapshots.png`, `esr.png` (+ `esr.csv`): the figures (collect.py)\n"

@@ -3,7 +3,7 @@ examples/trends/campaign_args.sh; the Slurm driver submits its chain of jobs (a 
 import os
 import subprocess
 
-from _pyenv import ROOT, env
+from _pyenv import PYTHON, ROOT, env
 
 SLURM = os.path.join(ROOT, "scripts", "cluster", "campaign_slurm.sh")
 ARGS = os.path.join(ROOT, "examples", "trends", "campaign_args.sh")
@@ -57,3 +57,25 @@ def test_slurm_usage_and_bad_stage(tmp_path):
     assert p.returncode == 2 and "usage:" in p.stderr
     p = subprocess.run(["bash", SLURM, "case", "fluid"], env=env(OUT=str(tmp_path)), capture_output=True, text=True)
     assert p.returncode == 2 and "unknown stage 'fluid'" in p.stderr
+
+
+def test_collect_copies_and_draws_the_committed_campaign(tmp_path):
+    """collect.py on a campaign directory rebuilt from the committed reports: it copies, draws trends.png and
+    esr.png, and writes the manifest with the wall time and the esr predictions."""
+    import shutil
+    camp = os.path.join(ROOT, "examples", "trends", "campaign")
+    out = tmp_path / "out"
+    for stage in ("gel", "flow"):
+        shutil.copytree(os.path.join(camp, stage), out / stage / "report")
+    for f in ("claims.md", "claims.csv", "structure.csv"):
+        shutil.copy(os.path.join(camp, f), out / f)
+    (out / "campaign.log").write_text("run_campaign: finished in 3000 s: ...\n")
+    dest = tmp_path / "dest"
+    p = subprocess.run([PYTHON, os.path.join(ROOT, "examples", "trends", "collect.py"), str(out), str(dest),
+                        "--log", str(out / "campaign.log")], env=env(), capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    for png in ("trends.png", "esr.png"):
+        assert (dest / png).stat().st_size > 20000
+    man = (dest / "MANIFEST.md").read_text()
+    assert "Wall time 3000 s (0.83 h) on 2 ranks: 1.67 core-hours" in man and "295 mg/dl" in man
+    assert (dest / "flow" / "table.csv").read_text() == open(os.path.join(camp, "flow", "table.csv")).read()
