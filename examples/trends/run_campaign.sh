@@ -25,7 +25,7 @@ export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROO
 t0=$SECONDS
 echo "run_campaign: stage 1, gels without fluid -> $OUT/gel" >&2
 $PY -m userrbc sweep run "${GEL_ARGS[@]}" --lmp "$LMP" --np "$NP"
-echo "run_campaign: stage 1 done in $((SECONDS - t0)) s; stage 2, k of the phi = 0.25 and 0.35 gels -> $OUT/flow" >&2
+echo "run_campaign: stage 1 done in $((SECONDS - t0)) s; stage 2, k of the phi = $FLOW_PHI gels -> $OUT/flow" >&2
 $PY -m userrbc sweep run "${FLOW_ARGS[@]}" --lmp "$LMP" --np "$NP"
 $PY -m userrbc gel claims "${CLAIMS_ARGS[@]}"
 $PY -m userrbc.esr table "$OUT/flow/report" -o "$OUT/structure.csv" \
