@@ -5,7 +5,7 @@
 # 3 replicas each, (16 um)^3 boxes; the gels form under fix rbc/langevin (stage 1), then SDPD plasma is inserted
 # and k is measured under fix rbc/sediment (stage 2); then the reports, the claim table and the esr structure
 # table.  It leaves runs/trends-quick/ (claims.md, structure.csv, gel/report and flow/report with their tables
-# and figures).  About 15 minutes on 2 cores (examples/trends/README.md has the measured time and which trends
+# and figures).  11 minutes on 2 cores (21 Dec 2026; examples/trends/README.md says which trends
 # it resolves); re-running it skips the finished runs.
 #   scripts/quickstart.sh --sweep [np]         (the reduced full-hydrodynamics sweep, examples/sweep/run_reduced.sh)
 #   scripts/quickstart.sh [np]                 (np MPI ranks, default 2)
