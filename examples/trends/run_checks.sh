@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # The admissibility checks of the trend campaign (examples/trends/README.md, "Is it big and long enough?"),
 # stage 1 only (the structure; k is not checked here):
-#   box:    the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 1.5x larger box (24 um, 3.4x the cells),
-#           against the campaign's 16 um gels: <l> within 5 %?
+#   box:    the phi = 0.25 RBC gels at eps = 0, 1.25, 2.5 and 4.4 kBT in a 1.5x larger box (24 um, 3.4x the
+#           cells), against the campaign's 16 um gels: <l> within 5 %?  And the eps trend in the larger box.
+#   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + 2000 steps): k in the larger box
+#           (needs box first).
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
-# Usage: examples/trends/run_checks.sh [box|ageing]...   (default both).  Settings: CAMPAIGN=runs/trends
+# Usage: examples/trends/run_checks.sh [box|boxk|ageing]...   (default all three, in that order).  Settings: CAMPAIGN=runs/trends
 # (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3 GEL_STEPS=21400.
-# Resumable like every sweep; about 12 min (box) and 11 min (ageing) on an idle 2-core machine.
+# Resumable like every sweep; about 24 min (box), 14 min (boxk) and 11 min (ageing) on an idle 2-core machine.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 CAMPAIGN=${CAMPAIGN:-runs/trends}
@@ -25,20 +27,27 @@ gel() {  # out box eps nsteps
   $PY -m userrbc sweep run --protocol implicit --out "$1" --box "$2" --phi 0.25 --eps "$3" --extras none \
       --replicas "$REPLICAS" --nsteps "$4" --ndump $(($4 / 10)) --lmp "$LMP" --np "$NP"
 }
-for check in "${@:-box ageing}"; do
+for check in "${@:-box boxk ageing}"; do
   for c in $check; do
     case "$c" in
       box)
-        gel "$CHECKS/box24" 24 0,4.4 "$GEL_STEPS"
+        gel "$CHECKS/box24" 24 0,1.25,2.5,4.4 "$GEL_STEPS"
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/box" --group "rbc phi=0.25" \
             "box16=$CAMPAIGN/gel" "box24=$CHECKS/box24"
+        ;;
+      boxk)
+        $PY -m userrbc sweep run --from-gel "$CHECKS/box24" --out "$CHECKS/box24flow" --box 24 --phi 0.25 \
+            --eps 0,4.4 --extras none --replicas "$REPLICAS" --nrelax 300 --nsteps 2000 --ndump 200 \
+            --lmp "$LMP" --np "$NP"
+        $PY -m userrbc gel claims "$CHECKS/box24flow/report" --static "$CHECKS/box24/report" \
+            --also "$CHECKS/box24/report" -o "$CHECKS/box24flow"
         ;;
       ageing)
         gel "$CHECKS/age36" 16 1.25,2.5 $((3 * GEL_STEPS))
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/ageing" --group "rbc phi=0.25" \
             "12s=$CAMPAIGN/gel" "36s=$CHECKS/age36"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, ageing)" >&2; exit 2 ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, ageing)" >&2; exit 2 ;;
     esac
   done
 done
