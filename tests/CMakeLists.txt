@@ -31,9 +31,16 @@ function(rbc_add_test name src)
   endif()
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE rbc_testing)
+  # the long physics validations take 550 s on an idle 2-core machine and about twice that beside the other
+  # tests under ctest -j 2 on a busy host: their time-out guards against a hang, not against a slow machine
+  set(_timeout 900)
+  if("physics" IN_LIST T_LABELS)
+    set(_timeout 2400)
+  endif()
   foreach(np ${T_RANKS})
     add_test(NAME ${name}.np${np} COMMAND ${MPIEXEC_BIN} -np ${np} $<TARGET_FILE:${name}>)
-    set_tests_properties(${name}.np${np} PROPERTIES ENVIRONMENT "${RBC_MPI_ENV}" LABELS "cpp;${T_LABELS}" TIMEOUT 900)
+    set_tests_properties(${name}.np${np} PROPERTIES ENVIRONMENT "${RBC_MPI_ENV}" LABELS "cpp;${T_LABELS}"
+                         TIMEOUT ${_timeout})
   endforeach()
 endfunction()
 
