@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The admissibility checks of the trend campaign (examples/trends/README.md, "Is it big and long enough?"),
-# stage 1 only (the structure; k is not checked here):
+# on the phi = 0.25 RBC gels (box and ageing: stage 1, the structure; boxk: stage 2, k):
 #   box:    the phi = 0.25 RBC gels at eps = 0, 1.25, 2.5 and 4.4 kBT in a 1.5x larger box (24 um, 3.4x the
 #           cells), against the campaign's 16 um gels: <l> within 5 %?  And the eps trend in the larger box.
 #   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + 2000 steps): k in the larger box
@@ -8,8 +8,9 @@
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
-# Usage: examples/trends/run_checks.sh [box|boxk|ageing]...   (default all three, in that order).  Settings: CAMPAIGN=runs/trends
-# (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3 GEL_STEPS=21400.
+# Usage: examples/trends/run_checks.sh [box|boxk|ageing]...   (default all three, in that order).
+# Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
+# GEL_STEPS=21400.
 # Resumable like every sweep; about 24 min (box), 14 min (boxk) and 11 min (ageing) on an idle 2-core machine.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
