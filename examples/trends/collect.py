@@ -59,6 +59,12 @@ def in_group(r, group):
             and str(r.get("static", "")).lower() not in ("1", "true"))
 
 
+def same_group(name, group):
+    """A report's group name ('rbc phi=0.20', 'rbc phi=0.25 static') is the flowing group 'kind phi=X'."""
+    w = name.split()
+    return len(w) == 2 and w[1].startswith("phi=") and in_group({"kind": w[0], "phi": w[1][4:]}, group)
+
+
 def series(rows, group, y):
     rr = sorted((r for r in rows if in_group(r, group)), key=lambda r: num(r, "eps"))
     return (np.array([num(r, "eps") for r in rr]), np.array([num(r, y) for r in rr]),
@@ -141,9 +147,8 @@ def trends_figure(dest, path):
     trends = read_rows(os.path.join(dest, "flow", "trends.csv"))
     for n, q in enumerate(("k", "mean_l")):
         for m, phi in enumerate(("0.25", "0.35")):
-            rr = [r for r in trends if in_group(dict(r, kind=r["group"].split()[0],
-                                                     phi=r["group"].split("phi=")[1].split()[0]), f"rbc phi={phi}")
-                  and "static" not in r["group"] and r["quantity"] == q and num(r, "eps_from") == 0.0]
+            rr = [r for r in trends if same_group(r["group"], f"rbc phi={phi}") and r["quantity"] == q
+                  and num(r, "eps_from") == 0.0]
             rr.sort(key=lambda r: num(r, "eps_to"))
             x = np.array([num(r, "eps_to") for r in rr]) + 0.08 * (2 * n + m - 1.5)
             ax.errorbar(x, [num(r, "diff") for r in rr], yerr=[num(r, "ci95") for r in rr], fmt="os"[n],
