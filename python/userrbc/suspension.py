@@ -396,6 +396,13 @@ def pack_cells(template: CellTemplate, n_cells: int, L, seed: int = 1, gap: floa
 # ----------------------------------------------------------------------------------------------------------------
 # fluid
 # ----------------------------------------------------------------------------------------------------------------
+#: minimal fluid-vertex distance (um) of the builders: bounce-back membranes (fix rbc/bounce, the decks' default)
+#: keep fluid on its side at any distance, so the fluid fills plasma and cytosol at its full density; the 0.1 um
+#: only avoids particles on top of vertices.  The deck's WCA wall (-var wall wca) needs FLUID_GAP_WCA, its sigma.
+FLUID_GAP = 0.1
+FLUID_GAP_WCA = 0.4
+
+
 def place_fluid(cells_X, faces, L, density: float, rng, jitter: float = 0.0, gap: float = 0.0,
                 cytosol: bool = False):
     """Fluid particle positions on a cubic lattice of spacing density^(-1/3), outside every cell (and, with
@@ -501,7 +508,7 @@ def n_cells_for(phi: float, L, template: CellTemplate) -> int:
 
 
 def build_suspension(box=25.0, phi=0.35, kind="rbc", template=None, fluid_density=3.0, eps=0.0, seed=1,
-                     gap=0.6, fluid_gap=0.4, cytosol=False, check=True, allow_partial=False, jitter=0.0,
+                     gap=0.6, fluid_gap=FLUID_GAP, cytosol=False, check=True, allow_partial=False, jitter=0.0,
                      max_iter=250, progress=None, **extra) -> Suspension:
     """Build a suspension in memory (see the module docstring).  ``box``: edge (µm) or three edges; ``kind``:
     rbc | rigid | sphere (or give ``template``, a molecule-file stem/path)."""
@@ -536,7 +543,7 @@ def build_suspension(box=25.0, phi=0.35, kind="rbc", template=None, fluid_densit
     t_fluid = time.time() - t1
     info = {"n_cells": n, "phi_target": phi, "phi": n * T.volume / float(np.prod(L)) * pk.scale ** 3,
             "cell_volume_um3": T.volume, "cell_area_um2": T.area, "packing": pk.info, "time_pack_s": t_pack,
-            "time_fluid_s": t_fluid, "n_fluid": len(fluid), "n_cytosol": len(cyt), "seed": seed,
+            "time_fluid_s": t_fluid, "n_fluid": len(fluid), "n_cytosol": len(cyt), "fluid_gap_um": fluid_gap, "seed": seed,
             "nematic_order_of_cell_axes": nematic_order(np.einsum("nij,j->ni", pk.rotations, [0, 0, 1.0]))
             if n else float("nan")}
     if check and n:
@@ -556,7 +563,7 @@ def build_suspension(box=25.0, phi=0.35, kind="rbc", template=None, fluid_densit
 
 
 def refill_suspension(dump: str, kind: str = "rbc", template=None, step=None, fluid_density=3.0, eps=0.0,
-                      fluid_gap=0.4, cytosol=False, jitter=0.0, seed=1, **extra) -> Suspension:
+                      fluid_gap=FLUID_GAP, cytosol=False, jitter=0.0, seed=1, **extra) -> Suspension:
     """A suspension whose cells are those of one frame of a cell dump (``dump``: ``id mol type xu yu zu``, e.g.
     ``dump.cells.0`` of examples/trends/in.gel), deformed as they are there, with fresh fluid placed around (and,
     with ``cytosol``, inside) them: stage 2 of the two-stage protocol (examples/trends/README.md), the fluid
@@ -584,7 +591,7 @@ def refill_suspension(dump: str, kind: str = "rbc", template=None, step=None, fl
     info = {"n_cells": n, "phi_target": float("nan"), "phi": n * T.volume / float(np.prod(L)),
             "cell_volume_um3": T.volume, "cell_area_um2": T.area, "packing": {"from_dump": os.path.abspath(dump),
                                                                             "step": int(fr.step)},
-            "time_pack_s": 0.0, "time_fluid_s": time.time() - t1, "n_fluid": len(fluid), "n_cytosol": len(cyt),
+            "time_pack_s": 0.0, "time_fluid_s": time.time() - t1, "n_fluid": len(fluid), "n_cytosol": len(cyt), "fluid_gap_um": fluid_gap,
             "seed": seed, "nematic_order_of_cell_axes": float("nan")}
     params = {"kind": kind, "template": T.stem, "params_file": CELL_KINDS[kind][1], "eps": float(eps),
               "detachment_force_pN_estimate": detachment_force_pN(float(eps)), "fluid_density": fluid_density,
@@ -709,8 +716,9 @@ def register_cli(subparsers) -> None:
     p.add_argument("--template", default=None, help="cell template .mol (default from --cell)")
     p.add_argument("--fluid-density", type=nonneg_float, default=3.0, help="SDPD particles per um^3 (default 3)")
     p.add_argument("--cytosol", action="store_true", help="also fill the cells with fluid particles (type 3)")
-    p.add_argument("--fluid-gap", type=nonneg_float, default=0.4,
-                   help="minimal fluid-vertex distance in um (default 0.4, the membrane-fluid WCA sigma)")
+    p.add_argument("--fluid-gap", type=nonneg_float, default=FLUID_GAP,
+                   help=f"minimal fluid-vertex distance in um (default {FLUID_GAP:g}, for bounce-back membranes; "
+                        f"{FLUID_GAP_WCA:g} for the deck's WCA wall, -var wall wca)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--eps", type=nonneg_float, default=None, help="aggregation strength in kBT (default 0)")
     g.add_argument("--fibrinogen", type=nonneg_float, default=None,

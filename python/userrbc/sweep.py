@@ -50,7 +50,7 @@ ROOT = data_root()   # checkout, installed share/user-rbc or $USER_RBC_ROOT (use
 
 #: styles the suspension deck uses: (LAMMPS kind, name)
 REQUIRED_STYLES = (("bond", "wlc/pow"), ("dihedral", "rbc/bend"), ("fix", "rbc/areavolume"),
-                   ("compute", "rbc/cell"), ("pair", "sdpd/fluid"), ("pair", "rbc/adhesion"))
+                   ("compute", "rbc/cell"), ("pair", "sdpd/fluid"), ("pair", "rbc/adhesion"), ("fix", "rbc/bounce"))
 
 def available_styles(root: str = ROOT) -> dict:
     """{kind: {name: class}} from the ``XxxStyle(name,Class)`` macros in src/USER-RBC/*.h."""
@@ -269,6 +269,8 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
             return json.load(fh)
     bo = dict(build_opts or {})
     bo.update(case.build)
+    if str((deck_opts or {}).get("wall", "bounce")) != "bounce":
+        bo.setdefault("fluid_gap", S.FLUID_GAP_WCA)   # the WCA wall's sigma: no fluid inside its core
     if from_gel is not None:
         if protocol != "full":
             raise ValueError("from_gel (stage 2 of the two-stage protocol) needs the full protocol")
@@ -277,7 +279,8 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
             raise ValueError(f"{g}: no finished gel run of case {case.name} (run the implicit protocol first)")
         susp = S.refill_suspension(os.path.join(g, "dump.cells.0"), kind=case.kind, fluid_density=fluid_density,
                                    eps=case.eps, cytosol=cytosol, seed=case.seed, static=case.static,
-                                   gel_case=os.path.abspath(g))
+                                   gel_case=os.path.abspath(g),
+                                   **({"fluid_gap": bo["fluid_gap"]} if "fluid_gap" in bo else {}))
     else:
         susp = S.build_suspension(box=case.box, phi=case.phi, kind=case.kind, fluid_density=fluid_density,
                                   eps=case.eps, seed=case.seed, gap=gap, cytosol=cytosol, static=case.static,

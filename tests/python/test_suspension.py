@@ -56,8 +56,10 @@ def test_phi035_box25_no_overlaps(susp035):
 def test_fluid_outside_cells(susp035):
     s = susp035
     P = s.fluid
-    # lattice points outside the cells minus those within 0.4 um of a vertex (about 30 % at this density)
-    assert 0.6 < len(P) / ((1 - s.phi) * 25 ** 3) < 0.8
+    # the lattice points outside the cells, minus the few within FLUID_GAP = 0.1 um of a vertex: bounce-back
+    # membranes keep the plasma at its full density in the whole free volume (the WCA wall's 0.4-um gap left
+    # about 70 % of it, below)
+    assert 0.97 < len(P) / ((1 - s.phi) * 25 ** 3) < 1.01
     assert np.all((P >= 0) & (P < s.L))
     rng = np.random.default_rng(0)
     sub = P[rng.choice(len(P), 300, replace=False)]
@@ -73,7 +75,11 @@ def test_fluid_outside_cells(susp035):
     from scipy.spatial import cKDTree
     w = s.cells.reshape(-1, 3) % s.L
     dist, _ = cKDTree(w, boxsize=s.L).query(P % s.L)
-    assert dist.min() >= 0.4
+    assert dist.min() >= S.FLUID_GAP
+    # the gap of the WCA wall (-var wall wca): nothing inside its sigma, about 30 % of the free volume empty
+    out, _ = S.place_fluid(s.cells, T.faces, s.L, 1.0, rng, gap=S.FLUID_GAP_WCA)
+    assert 0.6 < len(out) / ((1 - s.phi) * 25 ** 3) < 0.8
+    assert cKDTree(w, boxsize=s.L).query(out % s.L)[0].min() >= 0.4
 
 
 def test_random_rotations_are_uniform():

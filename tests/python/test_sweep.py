@@ -91,6 +91,18 @@ def test_skip_and_resume_with_a_stand_in_lammps(tmp_path):
     assert not (out / "tiny" / "in.suspension").exists()
 
 
+def test_fluid_gap_follows_the_membrane_wall(tmp_path):
+    """Bounce-back membranes (the deck's default) get fluid up to FLUID_GAP of the vertices; the WCA wall
+    (-var wall=wca) needs its sigma free of fluid, and the sweep builds the data file so."""
+    from userrbc import suspension as S
+    case = W.Case("g", "rbc", 0.1, 2.5, False, 12.0, "g")
+    a = W.prepare_case(case, str(tmp_path / "bounce"), fluid_density=1.0)
+    b = W.prepare_case(case, str(tmp_path / "wca"), fluid_density=1.0, deck_opts={"wall": "wca"})
+    assert a["builder"]["fluid_gap_um"] == S.FLUID_GAP == 0.1
+    assert b["builder"]["fluid_gap_um"] == S.FLUID_GAP_WCA == 0.4
+    assert b["n_fluid"] < 0.97 * a["n_fluid"]
+
+
 def _lmp_rbc():
     for p in [os.environ.get("USERRBC_LMP", ""), os.path.join(ROOT, "build", "lmp_rbc")]:
         if p and os.path.exists(p):
