@@ -138,9 +138,10 @@ def vars_text(v: dict, header: str = "") -> str:
     return "\n".join(out) + "\n"
 
 
-#: the regime the permeability formula and the unit mapping assume (Stokes flow, incompressible fluid): a case
-#: outside it is flagged (issue 16: no convergence in Re has been shown yet for the decks' Re = 0.54)
-REGIME_LIMITS = {"Re": 0.1, "Ma": 0.1}
+#: the range in which k was shown converged (doc/suspension.md, "Stokes regime"): Re up to 8.7, the largest deck Re
+#: at which a frozen gel's k did not change (< 1 %, at 95 % within 5 %) when Re was divided by 4, at Ma <= 0.092;
+#: Ma <= 0.1 for a nearly incompressible fluid.  A case outside it is flagged.
+REGIME_LIMITS = {"Re": 8.7, "Ma": 0.1}
 
 
 def regime_warnings(numbers: dict) -> list:
@@ -405,8 +406,8 @@ def run_case(case_dir, lmp, np_=2, mpirun="mpirun", progress=None, name="", extr
         if warn and not case.get("_regime_warned"):
             stream = progress.stream if progress is not None else sys.stderr
             stream.write(f"\nsweep: warning: case {name or os.path.basename(case_dir)} runs at {', '.join(warn)}: "
-                         "outside the Stokes regime (Re, Ma <= 0.1) that k and the unit mapping assume, and no "
-                         "convergence in Re has been shown for it (doc/suspension.md)\n")
+                         f"outside the range in which k was shown converged in Re and Ma (Re <= "
+                         f"{REGIME_LIMITS['Re']:g}, Ma <= {REGIME_LIMITS['Ma']:g}; doc/suspension.md, Stokes regime)\n")
             case["_regime_warned"] = True
         with open(os.path.join(case_dir, "case.json"), "w") as fh:
             json.dump(json_clean(case), fh, indent=1, sort_keys=True, allow_nan=False)

@@ -23,7 +23,7 @@ with open("calls.txt", "a") as fh:
 with open("deck.txt", "w") as fh:
     fh.write(a[a.index("-in") + 1] + " " + v.get("template", "?") + " " + v.get("eps", "?") + "\n")
 with open(log, "w") as fh:
-    fh.write("SUSPENSION_NUMBERS n_vertices 1000 n_plasma 10 f_rbc 0.03 f_fl 3.0 eta 1 Re 0.5 Ma 0.01\n")
+    fh.write("SUSPENSION_NUMBERS n_vertices 1000 n_plasma 10 f_rbc 0.03 f_fl 3.0 eta 1 Re 9.5 Ma 0.01\n")
     fh.write("Step Temp PotEng\n     100 1.0 2.0 3.0\n")
     if os.path.exists("fail_once") and v.get("segment") == "0":
         open("restart.a", "w").write("x")
@@ -44,9 +44,12 @@ def test_paper_cases():
 
 
 def test_regime_warnings():
-    assert W.regime_warnings({"Re": 0.5428, "Ma": 0.0058}) == ["Re = 0.543 > 0.1"]
+    # the deck's default (16 um, sed_scale 1) is inside the range shown converged; sed_scale 16 is its edge
+    assert W.regime_warnings({"Re": 0.5428, "Ma": 0.0058}) == []
+    assert W.regime_warnings({"Re": 8.685, "Ma": 0.0921}) == []
+    assert W.regime_warnings({"Re": 34.7, "Ma": 0.368}) == ["Re = 34.7 > 8.7", "Ma = 0.368 > 0.1"]
     assert W.regime_warnings({"Re": 0.05, "Ma": 0.2}) == ["Ma = 0.2 > 0.1"]
-    assert W.regime_warnings({"Re": 0.1, "Ma": 0.1}) == [] and W.regime_warnings({}) == []
+    assert W.regime_warnings({"Re": 8.7, "Ma": 0.1}) == [] and W.regime_warnings({}) == []
 
 
 def test_style_check(tmp_path):
@@ -83,10 +86,11 @@ def test_skip_and_resume_with_a_stand_in_lammps(tmp_path):
     cj = json.load(open(out / "tiny" / "case.json"))
     assert cj["n_cells"] == 2 and cj["n_vertices"] == 1000
     # the forces and numbers are those the deck printed; the deck is the plain file, with the case's variables
-    assert cj["f_rbc"] == 0.03 and cj["f_fl"] == 3.0 and cj["numbers"]["Re"] == 0.5
-    # Re = 0.5 is outside the Stokes regime: said once (the case ran in two segments), and kept in case.json
-    assert err.getvalue().count("sweep: warning: case tiny runs at Re = 0.5 > 0.1: outside the Stokes regime") == 1
-    assert cj["regime_warnings"] == ["Re = 0.5 > 0.1"]
+    assert cj["f_rbc"] == 0.03 and cj["f_fl"] == 3.0 and cj["numbers"]["Re"] == 9.5
+    # Re = 9.5 is outside the range shown converged: said once (the case ran in two segments), kept in case.json
+    assert err.getvalue().count("sweep: warning: case tiny runs at Re = 9.5 > 8.7: outside the range in which k "
+                                "was shown converged") == 1
+    assert cj["regime_warnings"] == ["Re = 9.5 > 8.7"]
     assert (out / "tiny" / "deck.txt").read_text().split() == [W.DECK, "rbc_500", "2.5"]
     assert not (out / "tiny" / "in.suspension").exists()
 
