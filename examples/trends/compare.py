@@ -143,8 +143,9 @@ def plot(table, sw, epss, path):
             if not rr:
                 continue
             x = np.array([r["eps"] for r in rr]) + 0.08 * (j - (len(sw) - 1) / 2)
-            ax.errorbar(x, [r["mean"] for r in rr], yerr=[r["ci95"] for r in rr], marker="o", capsize=3,
-                        label=label)
+            # one replica has no interval: its point is drawn without a bar
+            err = [r["ci95"] if math.isfinite(r["ci95"]) else 0.0 for r in rr]
+            ax.errorbar(x, [r["mean"] for r in rr], yerr=err, marker="o", capsize=3, label=label)
         ax.set(xlabel="ε (kBT)", ylabel=lab)
         ax.legend(fontsize=7)
     fig.suptitle("protocols compared (mean ± 95 % interval over replicas)", fontsize=9)

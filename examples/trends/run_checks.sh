@@ -8,10 +8,15 @@
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
-# Usage: examples/trends/run_checks.sh [box|boxk|ageing]...   (default all three, in that order).
+#   regime: k of the campaign's phi = 0.25 gels at eps = 0 and 4.4 kBT with the cells frozen (in.suspension
+#           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
+#           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
+#           REGIME_REPLICAS (default 1) replicas.
+# Usage: examples/trends/run_checks.sh [box|boxk|ageing|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
 # GEL_STEPS=21400.
-# Resumable like every sweep; about 24 min (box), 14 min (boxk) and 11 min (ageing) on an idle 2-core machine.
+# Resumable like every sweep; about 24 min (box), 14 min (boxk), 11 min (ageing) and 12 min (regime, 8 runs of
+# 6300 steps) on an idle 2-core machine.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 CAMPAIGN=${CAMPAIGN:-runs/trends}
@@ -48,7 +53,18 @@ for check in "${@:-box boxk ageing}"; do
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/ageing" --group "rbc phi=0.25" \
             "12s=$CAMPAIGN/gel" "36s=$CHECKS/age36"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, boxk, ageing)" >&2; exit 2 ;;
+      regime)
+        for run in "s1 1 bounce" "s4 4 bounce" "s16 16 bounce" "s16wca 16 wca"; do
+          set -- $run
+          $PY -m userrbc sweep run --from-gel "$CAMPAIGN/gel" --out "$CHECKS/frozen_$1" --box 16 --phi 0.25 \
+              --eps 0,4.4 --extras none --replicas "${REGIME_REPLICAS:-1}" --nrelax 300 --nsteps 6000 --ndump 6000 \
+              --sed-scale "$2" --var frozen=1 --var wall="$3" --lmp "$LMP" --np "$NP"
+        done
+        $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/regime" --group "rbc phi=0.25" \
+            "Re8.7=$CHECKS/frozen_s16" "Re2.2=$CHECKS/frozen_s4" "Re0.54=$CHECKS/frozen_s1" \
+            "Re8.7-wca=$CHECKS/frozen_s16wca"
+        ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, ageing, regime)" >&2; exit 2 ;;
     esac
   done
 done

@@ -139,8 +139,8 @@ def vars_text(v: dict, header: str = "") -> str:
 
 
 #: the range in which k was shown converged (doc/suspension.md, "Stokes regime"): Re up to 8.7, the largest deck Re
-#: at which a frozen gel's k did not change (< 1 %, at 95 % within 5 %) when Re was divided by 4, at Ma <= 0.092;
-#: Ma <= 0.1 for a nearly incompressible fluid.  A case outside it is flagged.
+#: at which a frozen gel's k did not change when Re was divided by 4 (-2.6 +- 5.7 % and -0.7 +- 2.6 % for two
+#: gels, Ma 0.092); Ma <= 0.1 for a nearly incompressible fluid.  A case outside it is flagged.
 REGIME_LIMITS = {"Re": 8.7, "Ma": 0.1}
 
 

@@ -79,3 +79,28 @@ def test_collect_copies_and_draws_the_committed_campaign(tmp_path):
     man = (dest / "MANIFEST.md").read_text()
     assert "Wall time 3000 s (0.83 h) on 2 ranks: 1.67 core-hours" in man and "295 mg/dl" in man
     assert (dest / "flow" / "table.csv").read_text() == open(os.path.join(camp, "flow", "table.csv")).read()
+
+
+def _replicas(d, rows):
+    os.makedirs(os.path.join(d, "report"), exist_ok=True)
+    with open(os.path.join(d, "report", "replicas.csv"), "w") as fh:
+        fh.write("case,replica,group,eps,mean_l,p_phi,k\n")
+        for r in rows:
+            fh.write(",".join(str(x) for x in r) + "\n")
+
+
+def test_compare_with_one_replica_per_protocol(tmp_path):
+    """run_checks.sh regime compares sweeps of one replica each: no interval, but the table and the figure
+    (before, the figure's error bars of NaN only stopped compare.py)."""
+    a, b = str(tmp_path / "a"), str(tmp_path / "b")
+    _replicas(a, [("c0", 0, "rbc phi=0.25", 0, 7.3, 0, 0.304), ("c4", 0, "rbc phi=0.25", 4.4, 8.1, 1, 0.737)])
+    _replicas(b, [("c0", 0, "rbc phi=0.25", 0, 7.2, 0, 0.304), ("c4", 0, "rbc phi=0.25", 4.4, 8.0, 1, 0.736)])
+    out = tmp_path / "cmp"
+    r = subprocess.run([PYTHON, os.path.join(ROOT, "examples", "trends", "compare.py"), "--out", str(out),
+                        "--group", "rbc phi=0.25", f"Re8.7={a}", f"Re2.2={b}"],
+                       env=env(MPLBACKEND="Agg"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (out / "compare.png").stat().st_size > 0
+    rows = (out / "compare.csv").read_text().splitlines()
+    assert len(rows) == 1 + 3 * 2 * 2
+    assert "k       eps=4.4  Re2.2        n=1 0.736 ± nan" in r.stdout
