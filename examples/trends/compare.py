@@ -21,6 +21,8 @@ import numpy as np
 from scipy import stats
 
 QUANTITIES = (("mean_l", "⟨l⟩ (µm)"), ("p_phi", "p_φ"), ("k", "k (µm²)"))
+#: each quantity's within-run standard error in replicas.csv (the only error a single replica has)
+RUN_ERRORS = {"mean_l": "sem_l", "p_phi": "p_phi_sem", "k": "k_err"}
 
 
 def read(d):
@@ -37,7 +39,7 @@ def by_replica(rows, eps, q):
     for r in rows:
         if abs(float(r["eps"]) - eps) < 1e-9:
             try:
-                v = float(r[q])
+                v = float(r.get(q))
             except (TypeError, ValueError):
                 continue
             if math.isfinite(v):
@@ -106,6 +108,8 @@ def main(argv=None):
                 if not len(v):
                     continue
                 m, h = interval(v)
+                re_ = values(rows, e, RUN_ERRORS[q]) if len(v) == 1 else np.array([])
+                run_err = float(re_[0]) if len(re_) == 1 else float("nan")
                 d, dh = welch(ref, v) if label != ref_label else (0.0, 0.0)
                 pd, ph, pn = paired(by_replica(ref_rows, e, q), by_replica(rows, e, q)) \
                     if label != ref_label else (0.0, 0.0, len(v))
@@ -115,7 +119,7 @@ def main(argv=None):
                               ("yes" if abs(d) <= dh else "no"),
                               "paired_diff": pd, "paired_ci95": ph, "paired_n": pn,
                               "paired_agree": "" if label == ref_label or not math.isfinite(ph) else
-                              ("yes" if abs(pd) <= ph else "no")})
+                              ("yes" if abs(pd) <= ph else "no"), "run_err": run_err})
     os.makedirs(a.out, exist_ok=True)
     cols = list(table[0].keys())
     with open(os.path.join(a.out, "compare.csv"), "w", newline="") as fh:
@@ -127,7 +131,8 @@ def main(argv=None):
         sys.stdout.write(f"{r['quantity']:7s} eps={r['eps']:<4g} {r['protocol']:12s} n={r['n']} "
                          f"{r['mean']:.3f} ± {r['ci95']:.3f}   diff {r['diff_vs_' + ref_label]:+.3f} ± "
                          f"{r['diff_ci95']:.3f} {r['agree']:3s}  paired {r['paired_diff']:+.3f} ± "
-                         f"{r['paired_ci95']:.3f} {r['paired_agree']}\n")
+                         f"{r['paired_ci95']:.3f} {r['paired_agree']}"
+                         + (f"   (run's own SE {r['run_err']:.3f})" if math.isfinite(r["run_err"]) else "") + "\n")
     sys.stdout.write(f"wrote {a.out}/compare.csv, compare.png\n")
     return 0
 
@@ -143,12 +148,15 @@ def plot(table, sw, epss, path):
             if not rr:
                 continue
             x = np.array([r["eps"] for r in rr]) + 0.08 * (j - (len(sw) - 1) / 2)
-            # one replica has no interval: its point is drawn without a bar
-            err = [r["ci95"] if math.isfinite(r["ci95"]) else 0.0 for r in rr]
+            # one replica has no interval over replicas: its bar is 1.96x the run's own standard error (none if
+            # the run has none)
+            err = [r["ci95"] if math.isfinite(r["ci95"]) else
+                   (1.96 * r["run_err"] if math.isfinite(r["run_err"]) else 0.0) for r in rr]
             ax.errorbar(x, [r["mean"] for r in rr], yerr=err, marker="o", capsize=3, label=label)
         ax.set(xlabel="ε (kBT)", ylabel=lab)
         ax.legend(fontsize=7)
-    fig.suptitle("protocols compared (mean ± 95 % interval over replicas)", fontsize=9)
+    fig.suptitle("protocols compared (mean ± 95 % interval over replicas; one replica: ± 1.96 × the run's "
+                 "standard error)", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=130)
     plt.close(fig)

@@ -84,7 +84,7 @@ def test_collect_copies_and_draws_the_committed_campaign(tmp_path):
 def _replicas(d, rows):
     os.makedirs(os.path.join(d, "report"), exist_ok=True)
     with open(os.path.join(d, "report", "replicas.csv"), "w") as fh:
-        fh.write("case,replica,group,eps,mean_l,p_phi,k\n")
+        fh.write("case,replica,group,eps,mean_l,p_phi,k,k_err\n")
         for r in rows:
             fh.write(",".join(str(x) for x in r) + "\n")
 
@@ -93,8 +93,8 @@ def test_compare_with_one_replica_per_protocol(tmp_path):
     """run_checks.sh regime compares sweeps of one replica each: no interval, but the table and the figure
     (before, the figure's error bars of NaN only stopped compare.py)."""
     a, b = str(tmp_path / "a"), str(tmp_path / "b")
-    _replicas(a, [("c0", 0, "rbc phi=0.25", 0, 7.3, 0, 0.304), ("c4", 0, "rbc phi=0.25", 4.4, 8.1, 1, 0.737)])
-    _replicas(b, [("c0", 0, "rbc phi=0.25", 0, 7.2, 0, 0.304), ("c4", 0, "rbc phi=0.25", 4.4, 8.0, 1, 0.736)])
+    _replicas(a, [("c0", 0, "rbc phi=0.25", 0, 7.3, 0, 0.304, 0.003), ("c4", 0, "rbc phi=0.25", 4.4, 8.1, 1, 0.737, 0.004)])
+    _replicas(b, [("c0", 0, "rbc phi=0.25", 0, 7.2, 0, 0.304, 0.017), ("c4", 0, "rbc phi=0.25", 4.4, 8.0, 1, 0.736, 0.019)])
     out = tmp_path / "cmp"
     r = subprocess.run([PYTHON, os.path.join(ROOT, "examples", "trends", "compare.py"), "--out", str(out),
                         "--group", "rbc phi=0.25", f"Re8.7={a}", f"Re2.2={b}"],
@@ -104,3 +104,4 @@ def test_compare_with_one_replica_per_protocol(tmp_path):
     rows = (out / "compare.csv").read_text().splitlines()
     assert len(rows) == 1 + 3 * 2 * 2
     assert "k       eps=4.4  Re2.2        n=1 0.736 ± nan" in r.stdout
+    assert "(run's own SE 0.019)" in r.stdout          # the single run's error, which the figure draws
