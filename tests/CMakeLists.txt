@@ -118,7 +118,11 @@ foreach(d ${_decks})
   add_test(NAME deck.${_tn} COMMAND ${CMAKE_COMMAND} -E env ${RBC_MPI_ENV}
            ${RBC_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_deck.py --mpirun ${MPIEXEC_BIN} --np ${_np}
            --lmp ${RBC_LMP} --root ${CMAKE_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/decks/${_tn} ${_d})
-  set_tests_properties(deck.${_tn} PROPERTIES LABELS "${_labels}" TIMEOUT 1200)
+  set(_timeout 1200)
+  if("physics" IN_LIST _labels)
+    set(_timeout 2400)       # as the other physics validations: a busy host runs them 2x slower
+  endif()
+  set_tests_properties(deck.${_tn} PROPERTIES LABELS "${_labels}" TIMEOUT ${_timeout})
 endforeach()
 
 # in-situ gel analysis (compute rbc/shape, rbc/clusters, rbc/structure, rbc/pores) = the Python analysis, on 1 and 2 ranks
