@@ -543,7 +543,8 @@ def build_suspension(box=25.0, phi=0.35, kind="rbc", template=None, fluid_densit
     t_fluid = time.time() - t1
     info = {"n_cells": n, "phi_target": phi, "phi": n * T.volume / float(np.prod(L)) * pk.scale ** 3,
             "cell_volume_um3": T.volume, "cell_area_um2": T.area, "packing": pk.info, "time_pack_s": t_pack,
-            "time_fluid_s": t_fluid, "n_fluid": len(fluid), "n_cytosol": len(cyt), "fluid_gap_um": fluid_gap, "seed": seed,
+            "time_fluid_s": t_fluid, "n_fluid": len(fluid), "n_cytosol": len(cyt), "fluid_gap_um": fluid_gap,
+            "seed": seed,
             "nematic_order_of_cell_axes": nematic_order(np.einsum("nij,j->ni", pk.rotations, [0, 0, 1.0]))
             if n else float("nan")}
     if check and n:
@@ -591,8 +592,8 @@ def refill_suspension(dump: str, kind: str = "rbc", template=None, step=None, fl
     info = {"n_cells": n, "phi_target": float("nan"), "phi": n * T.volume / float(np.prod(L)),
             "cell_volume_um3": T.volume, "cell_area_um2": T.area, "packing": {"from_dump": os.path.abspath(dump),
                                                                             "step": int(fr.step)},
-            "time_pack_s": 0.0, "time_fluid_s": time.time() - t1, "n_fluid": len(fluid), "n_cytosol": len(cyt), "fluid_gap_um": fluid_gap,
-            "seed": seed, "nematic_order_of_cell_axes": float("nan")}
+            "time_pack_s": 0.0, "time_fluid_s": time.time() - t1, "n_fluid": len(fluid), "n_cytosol": len(cyt),
+            "fluid_gap_um": fluid_gap, "seed": seed, "nematic_order_of_cell_axes": float("nan")}
     params = {"kind": kind, "template": T.stem, "params_file": CELL_KINDS[kind][1], "eps": float(eps),
               "detachment_force_pN_estimate": detachment_force_pN(float(eps)), "fluid_density": fluid_density,
               "gap": float("nan"), "fluid_gap": fluid_gap, "from_dump": os.path.abspath(dump),
