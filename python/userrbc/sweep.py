@@ -270,8 +270,9 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
             return json.load(fh)
     bo = dict(build_opts or {})
     bo.update(case.build)
-    if str((deck_opts or {}).get("wall", "bounce")) != "bounce":
-        bo.setdefault("fluid_gap", S.FLUID_GAP_WCA)   # the WCA wall's sigma: no fluid inside its core
+    # bounce-back membranes take fluid up to FLUID_GAP; the WCA wall (-var wall=wca) needs its sigma free of fluid
+    fluid_gap = bo.pop("fluid_gap", S.FLUID_GAP if str((deck_opts or {}).get("wall", "bounce")) == "bounce"
+                       else S.FLUID_GAP_WCA)
     if from_gel is not None:
         if protocol != "full":
             raise ValueError("from_gel (stage 2 of the two-stage protocol) needs the full protocol")
@@ -280,12 +281,11 @@ def prepare_case(case: Case, out: str, fluid_density=3.0, cytosol=True, gap=0.6,
             raise ValueError(f"{g}: no finished gel run of case {case.name} (run the implicit protocol first)")
         susp = S.refill_suspension(os.path.join(g, "dump.cells.0"), kind=case.kind, fluid_density=fluid_density,
                                    eps=case.eps, cytosol=cytosol, seed=case.seed, static=case.static,
-                                   gel_case=os.path.abspath(g),
-                                   **({"fluid_gap": bo["fluid_gap"]} if "fluid_gap" in bo else {}))
+                                   fluid_gap=fluid_gap, gel_case=os.path.abspath(g))
     else:
         susp = S.build_suspension(box=case.box, phi=case.phi, kind=case.kind, fluid_density=fluid_density,
                                   eps=case.eps, seed=case.seed, gap=gap, cytosol=cytosol, static=case.static,
-                                  **bo)
+                                  fluid_gap=fluid_gap, **bo)
     dopts = dict(deck_opts or {})
     dopts.update(case.deck)                    # per-case deck settings (a replica's noise seed)
     S.write_suspension(susp, d, deck=deck, **dopts)
