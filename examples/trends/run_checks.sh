@@ -3,8 +3,10 @@
 # on the phi = 0.25 RBC gels (box and ageing: stage 1, the structure; boxk: stage 2, k):
 #   box:    the phi = 0.25 RBC gels at eps = 0, 1.25, 2.5 and 4.4 kBT in a 1.5x larger box (24 um, 3.4x the
 #           cells), against the campaign's 16 um gels: <l> within 5 %?  And the eps trend in the larger box.
-#   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + 2000 steps): k in the larger box
-#           (needs box first).
+#   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + BOXK_STEPS steps, default 2000): k in
+#           the larger box (needs box first).
+#   box36:  the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 36 um box (124 cells), against the 24 um
+#           gels of box: is 24 um within 5 % of a 1.5x larger box? (needs box first)
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
@@ -12,9 +14,9 @@
 #           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
 #           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
 #           REGIME_REPLICAS (default 1) replicas.
-# Usage: examples/trends/run_checks.sh [box|boxk|ageing|regime]...   (default box, boxk, ageing).
+# Usage: examples/trends/run_checks.sh [box|boxk|box36|ageing|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400.
+# GEL_STEPS=21400 BOXK_STEPS=2000.
 # Resumable like every sweep; about 24 min (box), 14 min (boxk), 11 min (ageing) and 12 min (regime, 8 runs of
 # 6300 steps) on an idle 2-core machine.
 set -euo pipefail
@@ -25,6 +27,7 @@ NP=${NP:-2}
 LMP=${LMP:-$ROOT/build/lmp_rbc}
 REPLICAS=${REPLICAS:-3}
 GEL_STEPS=${GEL_STEPS:-21400}
+BOXK_STEPS=${BOXK_STEPS:-2000}
 PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
@@ -43,10 +46,17 @@ for check in "${@:-box boxk ageing}"; do
         ;;
       boxk)
         $PY -m userrbc sweep run --from-gel "$CHECKS/box24" --out "$CHECKS/box24flow" --box 24 --phi 0.25 \
-            --eps 0,4.4 --extras none --replicas "$REPLICAS" --nrelax 300 --nsteps 2000 --ndump 200 \
+            --eps 0,4.4 --extras none --replicas "$REPLICAS" --nrelax 300 --nsteps "$BOXK_STEPS" \
+            --ndump $((BOXK_STEPS / 10)) \
             --lmp "$LMP" --np "$NP"
         $PY -m userrbc gel claims "$CHECKS/box24flow/report" --static "$CHECKS/box24/report" \
             --also "$CHECKS/box24/report" -o "$CHECKS/box24flow"
+        ;;
+      box36)
+        [ -f "$CHECKS/box24/report/replicas.csv" ] || { echo "run_checks: box36 needs box first" >&2; exit 1; }
+        gel "$CHECKS/box36" 36 0,4.4 "$GEL_STEPS"
+        $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/box2436" --group "rbc phi=0.25" \
+            "box24=$CHECKS/box24" "box36=$CHECKS/box36"
         ;;
       ageing)
         gel "$CHECKS/age36" 16 1.25,2.5 $((3 * GEL_STEPS))
@@ -64,7 +74,7 @@ for check in "${@:-box boxk ageing}"; do
             "Re8.7=$CHECKS/frozen_s16" "Re2.2=$CHECKS/frozen_s4" "Re0.54=$CHECKS/frozen_s1" \
             "Re8.7-wca=$CHECKS/frozen_s16wca"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, boxk, ageing, regime)" >&2; exit 2 ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, box36, ageing, regime)" >&2; exit 2 ;;
     esac
   done
 done
