@@ -105,3 +105,17 @@ def test_compare_with_one_replica_per_protocol(tmp_path):
     assert len(rows) == 1 + 3 * 2 * 2
     assert "k       eps=4.4  Re2.2        n=1 0.736 ± nan" in r.stdout
     assert "(run's own SE 0.019)" in r.stdout          # the single run's error, which the figure draws
+
+
+def test_run_checks_refuses_unknown_checks_and_box36_without_box(tmp_path):
+    """run_checks.sh names what it needs: box36 compares with the 24 um gels of box, and an unknown check is
+    a usage error (neither starts a run)."""
+    checks = os.path.join(ROOT, "examples", "trends", "run_checks.sh")
+    camp = tmp_path / "camp"
+    _replicas(str(camp / "gel"), [("c0", 0, "rbc phi=0.25", 0, 7.3, 0, "", "")])
+    e = env(CAMPAIGN=str(camp), LMP="/nonexistent/lmp")
+    p = subprocess.run(["bash", checks, "box36"], env=e, capture_output=True, text=True)
+    assert p.returncode == 1 and "box36 needs box first" in p.stderr
+    p = subprocess.run(["bash", checks, "box48"], env=e, capture_output=True, text=True)
+    assert p.returncode == 2 and "unknown check 'box48' (box, boxk, box36, ageing, regime)" in p.stderr
+    assert not (camp / "checks").exists()
