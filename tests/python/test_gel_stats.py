@@ -200,3 +200,52 @@ def test_case_analysis_uses_frames_after_k_became_stationary(tmp_path):
     assert a["frames_used"][0] >= ks and a["frames_rule"]["first_step_used"] == a["frames_used"][0]
     assert a["frames_used"][0] - ks < 1000 and a["frames_used"][-1] == 10000
     assert {"k_series", "slice", "snapshot"} <= set(a["figures"])
+
+
+def test_drift_over_the_last_third_of_the_run():
+    """Issue 18's criterion: the change over the last third (step >= 2/3 of the run), from its own samples."""
+    t = np.arange(0, 4301, 100.0)
+    # flat until 2/3 of the run, then a rise of 0.3 over the last third: only that third counts
+    x = np.where(t < 2 * 4300 / 3, 1.0, 1.0 + 0.3 * (t - 2 * 4300 / 3) / (4300 / 3))
+    assert ST.drift_last_third(t, x) == pytest.approx(0.3, rel=1e-6)
+    assert ST.drift_last_third(t, 2.0 - x, last_step=4300) == pytest.approx(-0.3, rel=1e-6)
+    # a linear series drifts by a third of its total change; a constant one (p_phi of 1) by exactly 0
+    assert ST.drift_last_third(t, 0.01 * t) == pytest.approx(0.01 * 4300 / 3)
+    assert ST.drift_last_third([10700, 12840, 14980, 17120, 19260, 21400], [1.0] * 6) == 0.0
+    # too few samples in the last third: unknown, not zero
+    assert np.isnan(ST.drift_last_third([0, 1000, 4000], [1.0, 2.0, 3.0]))
+    with pytest.raises(ValueError, match="3 steps but 2 values"):
+        ST.drift_last_third([0, 1, 2], [1.0, 2.0])
+
+
+def test_case_table_says_whether_a_point_has_settled():
+    """<q>_settled: the replica mean of the drifts over the last third against the 95 % replica interval."""
+    def rep(r, k, drift):
+        return {"case": "c", "replica": r, "run": f"c_r{r}", "group": "rbc phi=0.25", "eps": 0.0, "phi": 0.25,
+                "k": k, "k_err": 0.01, "k_drift3": drift, "mean_l": 7.0 + r, "sem_l": 0.1, "mean_l_drift3": 0.1,
+                "p_phi": 1.0, "p_phi_sem": 0.0, "p_phi_drift3": 0.0, "k_fix": k, "k_fix_err": 0.01}
+    ks = [0.40, 0.44, 0.42]
+    h = ST.t_interval(ks)["half_width"]                 # 0.0497
+    row = AN.combine_replicas([rep(r, ks[r], d) for r, d in enumerate([0.05, 0.06, 0.04])])[0]
+    assert row["k_drift3"] == pytest.approx(0.05) and row["k_settled"] == "no" and 0.05 > h
+    row = AN.combine_replicas([rep(r, ks[r], d) for r, d in enumerate([0.03, 0.06, -0.03])])[0]
+    assert row["k_settled"] == "yes"
+    assert row["mean_l_settled"] == "yes" and row["p_phi_settled"] == "yes"   # 0.1 < ±2.5; 0 <= 0
+    row = AN.combine_replicas([rep(0, 0.4, float("nan"))])[0]
+    assert row["k_settled"] == ""                        # one replica: no interval, no verdict
+
+
+def test_case_table_takes_the_drifts_from_the_series():
+    """_row reads the per-frame <l>, the frames' spanning and the k series of analysis.json."""
+    a = {"case": {"case_base": "c", "total_steps": 4300, "group": "rbc phi=0.25"},
+         "pores": {"mean_l": 7.5, "steps": [2400, 2800, 3200, 3600, 4000, 4300],
+                   "per_frame_mean_l": [7.0 + s / 4000 for s in (2400, 2800, 3200, 3600, 4000, 4300)]},
+         "percolation_frames": [{"step": s, "percolates_x": True, "percolates_y": s < 3600}
+                                for s in (2400, 2800, 3200, 3600, 4000, 4300)],
+         "permeability": {"k": 0.5, "steps": list(range(400, 4301, 100)),
+                          "k_series": [0.5] * 40}}
+    r = AN._row("c", a)
+    assert r["mean_l_drift3"] == pytest.approx(4300 / 3 / 4000)
+    assert r["p_phi_drift3"] < -0.5 and r["k_drift3"] == 0.0
+    assert {"mean_l_drift3", "p_phi_drift3", "k_drift3"} <= set(AN.REPLICA_COLUMNS)
+    assert {"mean_l_settled", "p_phi_settled", "k_settled"} <= set(AN.TABLE_COLUMNS)

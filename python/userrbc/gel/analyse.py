@@ -213,11 +213,36 @@ REPLICA_COLUMNS = ["case", "replica", "run", "group", "kind", "phi", "eps", "sta
                    "k_drifting", "k_tau_int", "k_transient_step", "k_fix", "k_fix_err", "k_darcy", "v_rbc", "v_fl",
                    "correlation_length", "length_from_peak", "chord_from_slope", "void_fraction",
                    "nematic_in_clusters", "face_to_face_per_cell", "fraction_in_rouleaux", "mean_rouleau_size",
-                   "asphericity_mean", "contact_distance"]
+                   "asphericity_mean", "contact_distance", "mean_l_drift3", "p_phi_drift3", "k_drift3"]
+#: quantities whose drift over the last third of the run (gel.stats.drift_last_third, column <q>_drift3 per
+#: run) is compared with their 95 % replica interval: <q>_settled is "yes" when the replica mean of the drifts
+#: is within the interval, "no" when not, "" when either is unknown (issue 18's "stopped drifting")
+DRIFT_QUANTITIES = ("mean_l", "p_phi", "k")
 #: quantities averaged over replicas with a 95 % Student-t interval (column <name>_ci95) in report/table.csv
 REPLICA_STATS = ["mean_l", "p_phi", "k", "k_fix"]
 TABLE_COLUMNS = ["case", "n_replicas"] + [c for c in REPLICA_COLUMNS if c not in ("case", "replica", "run")] + \
-    [c + "_ci95" for c in REPLICA_STATS]
+    [c + "_ci95" for c in REPLICA_STATS] + [q + "_settled" for q in DRIFT_QUANTITIES]
+
+
+def _drifts(a) -> dict:
+    """{<q>_drift3: change over the last third of the run} of ⟨l⟩ (per-frame means), p_φ (whether each
+    frame's largest cluster spans x and y) and k (its series) of one analysis."""
+    from .stats import drift_last_third
+
+    c = a.get("case", {})
+    last = c.get("total_steps") or c.get("nsteps")
+    po = a.get("pores", {})
+    k = a.get("permeability", {})
+    fr = [f for f in a.get("percolation_frames") or [] if "step" in f]
+    xy = [float(bool(f.get("percolates_x")) and bool(f.get("percolates_y"))) for f in fr]
+    nan = float("nan")
+    out = {}
+    for q, steps, vals in (("mean_l", po.get("steps"), po.get("per_frame_mean_l")),
+                           ("p_phi", [f["step"] for f in fr], xy),
+                           ("k", k.get("steps"), k.get("k_series"))):
+        ok = steps and vals and len(steps) == len(vals)
+        out[q + "_drift3"] = drift_last_third(steps, [nan if v is None else v for v in vals], last) if ok else nan
+    return out
 
 
 def _row(name, a):
@@ -254,7 +279,8 @@ def _row(name, a):
             "face_to_face_per_cell": sh.get("face_to_face_per_cell", nan),
             "fraction_in_rouleaux": sh.get("fraction_in_rouleaux", nan),
             "mean_rouleau_size": sh.get("mean_rouleau_size", nan), "asphericity_mean": sh.get("asphericity_mean", nan),
-            "contact_distance": (fr[0].get("contact_rule") or {}).get("distance", fr[0].get("cutoff", nan))}
+            "contact_distance": (fr[0].get("contact_rule") or {}).get("distance", fr[0].get("cutoff", nan)),
+            **_drifts(a)}
     # a number that was NaN is null in analysis.json: nan again here
     return {k: (nan if v is None and k != "kind" else v) for k, v in row.items()}
 
@@ -262,7 +288,9 @@ def _row(name, a):
 def combine_replicas(rows) -> list:
     """One row per case from its replica rows: every number the mean over the replicas; for
     :data:`REPLICA_STATS` the 95 % Student-t half-width over replicas (``<name>_ci95``, nan for one replica) and
-    the error of the replica mean (the within-run error combined, sqrt(Σσ²)/N, for one replica)."""
+    the error of the replica mean (the within-run error combined, sqrt(Σσ²)/N, for one replica); for
+    :data:`DRIFT_QUANTITIES` whether the point has settled (``<q>_settled``: the replica mean of the drifts over
+    the last third within the 95 % interval)."""
     from .stats import t_interval
 
     errs = {"mean_l": "sem_l", "p_phi": "p_phi_sem", "k": "k_err", "k_fix": "k_fix_err"}
@@ -286,6 +314,9 @@ def combine_replicas(rows) -> list:
             else:
                 e = np.array([r.get(errs[k], np.nan) for r in rr], float)
                 o[errs[k]] = float(np.sqrt(np.sum(e ** 2)) / len(e)) if len(e) else float("nan")
+        for q in DRIFT_QUANTITIES:
+            d, h = o.get(q + "_drift3", np.nan), o.get(q + "_ci95", np.nan)
+            o[q + "_settled"] = "" if not (np.isfinite(d) and np.isfinite(h)) else ("yes" if abs(d) <= h else "no")
         out.append(o)
     return out
 

@@ -23,6 +23,13 @@ Error of the mean of a correlated series (:func:`series_error`)
     freedom; ``drifting`` when p < 0.05 (the mean is then not that of a stationary state, and this is reported,
     not hidden).
 
+Drift over the last third (:func:`drift_last_third`)
+    The admissibility criterion of the trend campaign (issue 18: a quantity "has stopped drifting" when its
+    drift over the last third of the run is below its interval): the least-squares slope of the samples taken
+    in the last third of the run (step ≥ 2/3 of the run's last step), times the third's length in steps.  Per
+    run; a point (case) has settled when the replica mean of these drifts is within its 95 % replica interval
+    (:func:`userrbc.gel.analyse.combine_replicas`, columns ``<q>_drift3`` and ``<q>_settled``).
+
 Replicas (:func:`t_interval`)
     Mean over independent replicas ± the 95 % Student-t half-width t_{0.975, N−1}·s/√N.
 
@@ -39,7 +46,8 @@ import math
 
 import numpy as np
 
-__all__ = ["transient", "blocking_error", "autocorrelation_time", "drift_test", "series_error", "t_interval",
+__all__ = ["transient", "blocking_error", "autocorrelation_time", "drift_test", "drift_last_third", "series_error",
+           "t_interval",
            "FitRefused", "fit_linear", "fit_k_l2"]
 
 
@@ -144,6 +152,28 @@ def drift_test(x) -> dict:
     dof = max(1.0, n / (2.0 * tau) - 2.0)
     p = float(2.0 * student.sf(abs(coef[1]) / se, dof))
     return {"slope": float(coef[1]), "slope_err": se, "p": p, "drifting": bool(p < 0.05)}
+
+
+def drift_last_third(steps, values, last_step=None, min_samples: int = 3) -> float:
+    """Change of a series over the last third of its run (module docstring): the least-squares slope of the
+    samples with step ≥ 2/3·``last_step`` (default: the last sample's step) times ``last_step``/3; nan with
+    fewer than ``min_samples`` finite samples there."""
+    t = np.asarray(steps, float).ravel()
+    x = np.asarray(values, float).ravel()
+    if len(t) != len(x):
+        raise ValueError(f"drift_last_third: {len(t)} steps but {len(x)} values")
+    ok = np.isfinite(t) & np.isfinite(x)
+    t, x = t[ok], x[ok]
+    if not len(t):
+        return float("nan")
+    T = float(last_step) if last_step is not None and np.isfinite(last_step) else float(t.max())
+    sel = t >= 2.0 * T / 3.0
+    if sel.sum() < max(2, min_samples) or np.ptp(t[sel]) == 0:
+        return float("nan")
+    if np.ptp(x[sel]) == 0:
+        return 0.0                                 # a constant third (p_φ of 0 or 1): no drift, not round-off
+    slope = np.polyfit(t[sel], x[sel], 1)[0]
+    return float(slope * T / 3.0)
 
 
 def series_error(x, detect_transient: bool = True, min_discard: float = 0.0) -> dict:
