@@ -12,7 +12,8 @@ and draws
                    <l>^2 with the fit, the paired changes from eps = 0 (95 % intervals over replicas)
   snapshots.png    replica 0 of every eps at phi = 0.25 (end of stage 2), cells coloured by cluster
   esr.png          esr predict at 74, 147 and 295 mg/dl from structure.csv beside the paper's fitted h(t)
-  MANIFEST.md      date, machine, commit, wall time and core-hours (from the campaign log), what is where
+  MANIFEST.md      date, machine, commit, wall time and core-hours (from the campaign log), what is where, and
+                   which points have settled (issue 18's drift criterion: table.csv <q>_settled)
 """
 import argparse
 import csv
@@ -246,6 +247,24 @@ def wall_time(log):
     return int(m[-1]) if m else None
 
 
+def stationarity(dest):
+    """Lines for MANIFEST.md: per stage and quantity, how many points have settled (the drift over the last
+    third of the run within the 95 % replica interval: table.csv <q>_settled), and the ones that have not."""
+    out = []
+    for st, qs in (("gel", ("mean_l", "p_phi")), ("flow", ("mean_l", "p_phi", "k"))):
+        rows = read_rows(os.path.join(dest, st, "table.csv"))
+        if not rows or "k_settled" not in rows[0]:
+            continue
+        for q in qs:
+            flags = [r.get(q + "_settled", "") for r in rows]
+            no = [f"{r['group']} ε {float(r['eps']):g} ({float(r[q + '_drift3']):+.3g} against ±"
+                  f"{float(r[q + '_ci95']):.2g})" for r in rows if r.get(q + "_settled") == "no"]
+            out.append(f"- stage {'1' if st == 'gel' else '2'}, {q}: settled in {flags.count('yes')} of "
+                       f"{len(flags)} points" + (f", unknown in {flags.count('')}" if flags.count("") else "")
+                       + (f"; not in {', '.join(no)}" if no else ""))
+    return out
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("out", help="the campaign directory (run_campaign.sh OUT)")
@@ -290,6 +309,10 @@ def main(argv=None):
         for r in esr_rows:
             fh.write(f"- {r['fibrinogen_mgdl']:g} mg/dl: ε = {r['eps_kbt']:.2f} kBT, γ = {r['gamma']:.3g}, "
                      f"ESR(1 h) = {r['westergren_1h_mm']:.1f} mm/h\n")
+        st = stationarity(a.dest)
+        if st:
+            fh.write("\nSettled (the change over the last third of the run within the point's 95 % replica "
+                     "interval; `<q>_settled` in the tables):\n" + "\n".join(st) + "\n")
     for p in made:
         if p:
             print(p)

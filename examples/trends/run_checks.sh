@@ -7,6 +7,10 @@
 #           the larger box (needs box first).
 #   box36:  the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 36 um box (124 cells), against the 24 um
 #           gels of box: is 24 um within 5 % of a 1.5x larger box? (needs box first)
+#   validate: stage 2's k against the full protocol at equal age, phi = 0.25, 16 um, eps = VAL_EPS (default
+#           0,4.4): the full deck for 2 x VAL_STEPS steps (default 2 x 4300 = 4.8 s) from the packings that the
+#           two-stage protocol uses for VAL_STEPS of stage 1 and VAL_STEPS - 300 + 300 of stage 2
+#           (compare.py full=... two-stage=...).
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
@@ -14,9 +18,9 @@
 #           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
 #           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
 #           REGIME_REPLICAS (default 1) replicas.
-# Usage: examples/trends/run_checks.sh [box|boxk|box36|ageing|regime]...   (default box, boxk, ageing).
+# Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|ageing|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400 BOXK_STEPS=2000.
+# GEL_STEPS=21400 BOXK_STEPS=2000 VAL_EPS=0,4.4 VAL_STEPS=4300.
 # Resumable like every sweep; about 24 min (box), 14 min (boxk), 11 min (ageing) and 12 min (regime, 8 runs of
 # 6300 steps) on an idle 2-core machine.
 set -euo pipefail
@@ -28,6 +32,8 @@ LMP=${LMP:-$ROOT/build/lmp_rbc}
 REPLICAS=${REPLICAS:-3}
 GEL_STEPS=${GEL_STEPS:-21400}
 BOXK_STEPS=${BOXK_STEPS:-2000}
+VAL_EPS=${VAL_EPS:-0,4.4}
+VAL_STEPS=${VAL_STEPS:-4300}
 PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
@@ -58,6 +64,17 @@ for check in "${@:-box boxk ageing}"; do
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/box2436" --group "rbc phi=0.25" \
             "box24=$CHECKS/box24" "box36=$CHECKS/box36"
         ;;
+      validate)
+        V=$CHECKS/validate
+        common=(--box 16 --phi 0.25 --eps "$VAL_EPS" --extras none --replicas "$REPLICAS" --lmp "$LMP" --np "$NP")
+        $PY -m userrbc sweep run --out "$V/full" --nsteps $((2 * VAL_STEPS)) --ndump $((VAL_STEPS / 5)) "${common[@]}"
+        $PY -m userrbc sweep run --protocol implicit --out "$V/gel" --nsteps "$VAL_STEPS" \
+            --ndump $((VAL_STEPS / 10)) "${common[@]}"
+        $PY -m userrbc sweep run --from-gel "$V/gel" --out "$V/flow" --nrelax 300 --nsteps $((VAL_STEPS - 300)) \
+            --ndump $(((VAL_STEPS - 300) / 10)) "${common[@]}"
+        $PY "$ROOT/examples/trends/compare.py" --out "$V" --group "rbc phi=0.25" \
+            "full=$V/full" "two-stage=$V/flow"
+        ;;
       ageing)
         gel "$CHECKS/age36" 16 1.25,2.5 $((3 * GEL_STEPS))
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/ageing" --group "rbc phi=0.25" \
@@ -74,7 +91,7 @@ for check in "${@:-box boxk ageing}"; do
             "Re8.7=$CHECKS/frozen_s16" "Re2.2=$CHECKS/frozen_s4" "Re0.54=$CHECKS/frozen_s1" \
             "Re8.7-wca=$CHECKS/frozen_s16wca"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, boxk, box36, ageing, regime)" >&2; exit 2 ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, box36, validate, ageing, regime)" >&2; exit 2 ;;
     esac
   done
 done
