@@ -282,8 +282,9 @@ def main(argv=None):
     made.append(os.path.join(a.dest, "esr.png"))
     tot = timings(a.out, os.path.join(a.dest, "timing.csv"))
     wall = a.wall_s or wall_time(a.log)
-    if a.log:
-        shutil.copy2(a.log, os.path.join(a.dest, "campaign.log"))
+    log_dest = os.path.join(a.dest, "campaign.log")
+    if a.log and not (os.path.exists(log_dest) and os.path.samefile(a.log, log_dest)):
+        shutil.copy2(a.log, log_dest)
     rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                          text=True).stdout.strip()
     cpu = next((ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name")), "?")

@@ -78,6 +78,9 @@ def test_collect_copies_and_draws_the_committed_campaign(tmp_path):
         assert (dest / png).stat().st_size > 20000
     man = (dest / "MANIFEST.md").read_text()
     assert "Wall time 3000 s (0.83 h) on 2 ranks: 1.67 core-hours" in man and "295 mg/dl" in man
+    # which points have settled by issue 18's criterion, from the reports' <q>_settled columns
+    assert "- stage 1, mean_l: settled in 20 of 20 points" in man
+    assert "- stage 2, k: settled in 6 of 8 points; not in rbc phi=0.25 ε 1.25 (-0.308 against ±0.081)" in man
     assert (dest / "flow" / "table.csv").read_text() == open(os.path.join(camp, "flow", "table.csv")).read()
 
 
