@@ -8,8 +8,8 @@
 #   box36:  the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 36 um box (124 cells), against the 24 um
 #           gels of box: is 24 um within 5 % of a 1.5x larger box? (needs box first)
 #   validate: stage 2's k against the full protocol at equal age, phi = 0.25, 16 um, eps = VAL_EPS (default
-#           0,4.4): the full deck for 2 x VAL_STEPS steps (default 2 x 4300 = 4.8 s) from the packings that the
-#           two-stage protocol uses for VAL_STEPS of stage 1 and VAL_STEPS - 300 + 300 of stage 2
+#           0,4.4): the full deck for 300 + 2 x VAL_STEPS - 300 steps (default 8600 = 4.8 s) from the packings
+#           that the two-stage protocol uses for VAL_STEPS of stage 1 and 300 + VAL_STEPS - 300 of stage 2
 #           (compare.py full=... two-stage=...).
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
@@ -67,7 +67,8 @@ for check in "${@:-box boxk ageing}"; do
       validate)
         V=$CHECKS/validate
         common=(--box 16 --phi 0.25 --eps "$VAL_EPS" --extras none --replicas "$REPLICAS" --lmp "$LMP" --np "$NP")
-        $PY -m userrbc sweep run --out "$V/full" --nsteps $((2 * VAL_STEPS)) --ndump $((VAL_STEPS / 5)) "${common[@]}"
+        $PY -m userrbc sweep run --out "$V/full" --nrelax 300 --nsteps $((2 * VAL_STEPS - 300)) \
+            --ndump $(((2 * VAL_STEPS - 300) / 10)) "${common[@]}"
         $PY -m userrbc sweep run --protocol implicit --out "$V/gel" --nsteps "$VAL_STEPS" \
             --ndump $((VAL_STEPS / 10)) "${common[@]}"
         $PY -m userrbc sweep run --from-gel "$V/gel" --out "$V/flow" --nrelax 300 --nsteps $((VAL_STEPS - 300)) \
