@@ -11,6 +11,9 @@
 #           0,4.4): the full deck for 300 + 2 x VAL_STEPS - 300 steps (default 8600 = 4.8 s) from the packings
 #           that the two-stage protocol uses for VAL_STEPS of stage 1 and 300 + VAL_STEPS - 300 of stage 2
 #           (compare.py full=... two-stage=...).
+#   validate14: the same at the campaign's own age: the full deck for 300 + GEL_STEPS + FLOW_STEPS steps
+#           (default 25 700 = 14.4 s) from the campaign's packings at eps = VAL_EPS, against the campaign's
+#           stage 2 ($CAMPAIGN/flow: GEL_STEPS of stage 1, 300 + FLOW_STEPS of stage 2).
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
@@ -18,9 +21,9 @@
 #           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
 #           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
 #           REGIME_REPLICAS (default 1) replicas.
-# Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|ageing|regime]...   (default box, boxk, ageing).
+# Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|validate14|ageing|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400 BOXK_STEPS=2000 VAL_EPS=0,4.4 VAL_STEPS=4300.
+# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=2000 VAL_EPS=0,4.4 VAL_STEPS=4300.
 # Resumable like every sweep; about 24 min (box), 14 min (boxk), 11 min (ageing) and 12 min (regime, 8 runs of
 # 6300 steps) on an idle 2-core machine.
 set -euo pipefail
@@ -34,6 +37,7 @@ GEL_STEPS=${GEL_STEPS:-21400}
 BOXK_STEPS=${BOXK_STEPS:-2000}
 VAL_EPS=${VAL_EPS:-0,4.4}
 VAL_STEPS=${VAL_STEPS:-4300}
+FLOW_STEPS=${FLOW_STEPS:-4000}
 PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
@@ -76,6 +80,14 @@ for check in "${@:-box boxk ageing}"; do
         $PY "$ROOT/examples/trends/compare.py" --out "$V" --group "rbc phi=0.25" \
             "full=$V/full" "two-stage=$V/flow"
         ;;
+      validate14)
+        V=$CHECKS/validate14
+        full=$((GEL_STEPS + FLOW_STEPS))
+        $PY -m userrbc sweep run --out "$V/full" --box 16 --phi 0.25 --eps "$VAL_EPS" --extras none \
+            --replicas "$REPLICAS" --nrelax 300 --nsteps "$full" --ndump $((full / 10)) --lmp "$LMP" --np "$NP"
+        $PY "$ROOT/examples/trends/compare.py" --out "$V" --group "rbc phi=0.25" \
+            "full=$V/full" "two-stage=$CAMPAIGN/flow"
+        ;;
       ageing)
         gel "$CHECKS/age36" 16 1.25,2.5 $((3 * GEL_STEPS))
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/ageing" --group "rbc phi=0.25" \
@@ -92,7 +104,7 @@ for check in "${@:-box boxk ageing}"; do
             "Re8.7=$CHECKS/frozen_s16" "Re2.2=$CHECKS/frozen_s4" "Re0.54=$CHECKS/frozen_s1" \
             "Re8.7-wca=$CHECKS/frozen_s16wca"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, boxk, box36, validate, ageing, regime)" >&2; exit 2 ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, box36, validate, validate14, ageing, regime)" >&2; exit 2 ;;
     esac
   done
 done
