@@ -154,7 +154,11 @@ def plot(table, sw, epss, path):
                    (1.96 * r["run_err"] if math.isfinite(r["run_err"]) else 0.0) for r in rr]
             ax.errorbar(x, [r["mean"] for r in rr], yerr=err, marker="o", capsize=3, label=label)
         ax.set(xlabel="ε (kBT)", ylabel=lab)
-        ax.legend(fontsize=7)
+        if ax.has_data():
+            ax.legend(fontsize=7)
+        else:                                   # e.g. k of stage-1 gels, which have no flow
+            ax.text(0.5, 0.5, f"no {lab.split(' (')[0]} in these runs", ha="center", va="center",
+                    transform=ax.transAxes, fontsize=9, color="0.4")
     fig.suptitle("protocols compared (mean ± 95 % interval over replicas; one replica: ± 1.96 × the run's "
                  "standard error)", fontsize=9)
     fig.tight_layout()
