@@ -3,9 +3,9 @@
 # on the phi = 0.25 RBC gels (box and ageing: stage 1, the structure; boxk: stage 2, k):
 #   box:    the phi = 0.25 RBC gels at eps = 0, 1.25, 2.5 and 4.4 kBT in a 1.5x larger box (24 um, 3.4x the
 #           cells), against the campaign's 16 um gels: <l> within 5 %?  And the eps trend in the larger box.
-#   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + BOXK_STEPS steps, default 2000): k in
+#   boxk:   stage 2 on the 24 um gels at eps = 0 and 4.4 kBT (300 + BOXK_STEPS steps, default FLOW_STEPS): k in
 #           the larger box (needs box first).
-#   box36:  the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 36 um box (124 cells), against the 24 um
+#   box36:  the phi = 0.25 RBC gels at eps = 0 and 4.4 kBT in a 36 um box (126 cells), against the 24 um
 #           gels of box: is 24 um within 5 % of a 1.5x larger box? (needs box first)
 #   validate: stage 2's k against the full protocol at equal age, phi = 0.25, 16 um, eps = VAL_EPS (default
 #           0,4.4): the full deck for 300 + 2 x VAL_STEPS - 300 steps (default 8600 = 4.8 s) from the packings
@@ -23,9 +23,10 @@
 #           REGIME_REPLICAS (default 1) replicas.
 # Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|validate14|ageing|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=2000 VAL_EPS=0,4.4 VAL_STEPS=4300.
-# Resumable like every sweep; about 24 min (box), 14 min (boxk), 11 min (ageing) and 12 min (regime, 8 runs of
-# 6300 steps) on an idle 2-core machine.
+# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=$FLOW_STEPS VAL_EPS=0,4.4 VAL_STEPS=4300.
+# Resumable like every sweep; on an idle 2-core machine (22 Dec 2026) about 14 min (box), 22 min (boxk),
+# 24 min (box36), 20 min (validate), 20 min per eps (validate14), 11 min (ageing) and 12 min (regime, 8 runs of
+# 6300 steps).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 CAMPAIGN=${CAMPAIGN:-runs/trends}
@@ -34,10 +35,10 @@ NP=${NP:-2}
 LMP=${LMP:-$ROOT/build/lmp_rbc}
 REPLICAS=${REPLICAS:-3}
 GEL_STEPS=${GEL_STEPS:-21400}
-BOXK_STEPS=${BOXK_STEPS:-2000}
+FLOW_STEPS=${FLOW_STEPS:-4000}
+BOXK_STEPS=${BOXK_STEPS:-$FLOW_STEPS}
 VAL_EPS=${VAL_EPS:-0,4.4}
 VAL_STEPS=${VAL_STEPS:-4300}
-FLOW_STEPS=${FLOW_STEPS:-4000}
 PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
