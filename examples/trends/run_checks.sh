@@ -43,6 +43,10 @@ PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
 [ -f "$CAMPAIGN/gel/report/replicas.csv" ] || { echo "run_checks: no campaign report in $CAMPAIGN/gel" >&2; exit 1; }
+full() {  # out nsteps: the full protocol (in.suspension) from the packings, phi = 0.25, 16 um, eps = VAL_EPS
+  $PY -m userrbc sweep run --out "$1" --box 16 --phi 0.25 --eps "$VAL_EPS" --extras none --replicas "$REPLICAS" \
+      --nrelax 300 --nsteps "$2" --ndump $(($2 / 10)) --lmp "$LMP" --np "$NP"
+}
 gel() {  # out box eps nsteps
   $PY -m userrbc sweep run --protocol implicit --out "$1" --box "$2" --phi 0.25 --eps "$3" --extras none \
       --replicas "$REPLICAS" --nsteps "$4" --ndump $(($4 / 10)) --lmp "$LMP" --np "$NP"
@@ -72,8 +76,7 @@ for check in "${@:-box boxk ageing}"; do
       validate)
         V=$CHECKS/validate
         common=(--box 16 --phi 0.25 --eps "$VAL_EPS" --extras none --replicas "$REPLICAS" --lmp "$LMP" --np "$NP")
-        $PY -m userrbc sweep run --out "$V/full" --nrelax 300 --nsteps $((2 * VAL_STEPS - 300)) \
-            --ndump $(((2 * VAL_STEPS - 300) / 10)) "${common[@]}"
+        full "$V/full" $((2 * VAL_STEPS - 300))
         $PY -m userrbc sweep run --protocol implicit --out "$V/gel" --nsteps "$VAL_STEPS" \
             --ndump $((VAL_STEPS / 10)) "${common[@]}"
         $PY -m userrbc sweep run --from-gel "$V/gel" --out "$V/flow" --nrelax 300 --nsteps $((VAL_STEPS - 300)) \
@@ -83,9 +86,7 @@ for check in "${@:-box boxk ageing}"; do
         ;;
       validate14)
         V=$CHECKS/validate14
-        full=$((GEL_STEPS + FLOW_STEPS))
-        $PY -m userrbc sweep run --out "$V/full" --box 16 --phi 0.25 --eps "$VAL_EPS" --extras none \
-            --replicas "$REPLICAS" --nrelax 300 --nsteps "$full" --ndump $((full / 10)) --lmp "$LMP" --np "$NP"
+        full "$V/full" $((GEL_STEPS + FLOW_STEPS))
         $PY "$ROOT/examples/trends/compare.py" --out "$V" --group "rbc phi=0.25" \
             "full=$V/full" "two-stage=$CAMPAIGN/flow"
         ;;
