@@ -20,9 +20,10 @@ import sys
 import numpy as np
 from scipy import stats
 
-QUANTITIES = (("mean_l", "⟨l⟩ (µm)"), ("p_phi", "p_φ"), ("k", "k (µm²)"))
+QUANTITIES = (("mean_l", "⟨l⟩ (µm)"), ("mean_l_oblique", "⟨l⟩ oblique lines (µm)"), ("p_phi", "p_φ"),
+              ("k", "k (µm²)"))
 #: each quantity's within-run standard error in replicas.csv (the only error a single replica has)
-RUN_ERRORS = {"mean_l": "sem_l", "p_phi": "p_phi_sem", "k": "k_err"}
+RUN_ERRORS = {"mean_l": "sem_l", "mean_l_oblique": "sem_l_oblique", "p_phi": "p_phi_sem", "k": "k_err"}
 
 
 def read(d):

@@ -163,6 +163,11 @@ def analyse_case(case_dir, every=1, discard=0.5, n_slices=10, n_lines=100, cutof
         res["pores"] = PO.summarise(samples)       # lines that meet no cell apart, contact gaps not pores
         res["pores_with_spanning"] = {k: v for k, v in PO.summarise(samples, spanning=True).items()
                                       if not isinstance(v, (list, dict))}
+        # the same frames on oblique closed lines 3.6 box lengths long: chords not cut at the box length
+        res["pores_oblique"] = PO.summarise([
+            PO.pore_chords(f.X, F, f.L, n_slices=n_slices, n_lines=n_lines, step=f.step,
+                           directions=PO.OBLIQUE_DIRECTIONS) for f in use])
+        res["pores_oblique"]["directions"] = [list(d) for d in PO.OBLIQUE_DIRECTIONS]
         perc = [P.percolation(f.X, f.L, cutoff, step=f.step) for f in use]
         res["percolation"] = P.percolation_probability(perc)
         res["percolation_frames"] = [r.as_dict() for r in perc]
@@ -213,13 +218,14 @@ REPLICA_COLUMNS = ["case", "replica", "run", "group", "kind", "phi", "eps", "sta
                    "k_drifting", "k_tau_int", "k_transient_step", "k_fix", "k_fix_err", "k_darcy", "v_rbc", "v_fl",
                    "correlation_length", "length_from_peak", "chord_from_slope", "void_fraction",
                    "nematic_in_clusters", "face_to_face_per_cell", "fraction_in_rouleaux", "mean_rouleau_size",
-                   "asphericity_mean", "contact_distance", "mean_l_drift3", "p_phi_drift3", "k_drift3"]
+                   "asphericity_mean", "contact_distance", "mean_l_drift3", "p_phi_drift3", "k_drift3",
+                   "mean_l_oblique", "sem_l_oblique", "spanning_fraction_oblique"]
 #: quantities whose drift over the last third of the run (gel.stats.drift_last_third, column <q>_drift3 per
 #: run) is compared with their 95 % replica interval: <q>_settled is "yes" when the replica mean of the drifts
 #: is within the interval, "no" when not, "" when either is unknown (issue 18's "stopped drifting")
 DRIFT_QUANTITIES = ("mean_l", "p_phi", "k")
 #: quantities averaged over replicas with a 95 % Student-t interval (column <name>_ci95) in report/table.csv
-REPLICA_STATS = ["mean_l", "p_phi", "k", "k_fix"]
+REPLICA_STATS = ["mean_l", "p_phi", "k", "k_fix", "mean_l_oblique"]
 TABLE_COLUMNS = ["case", "n_replicas"] + [c for c in REPLICA_COLUMNS if c not in ("case", "replica", "run")] + \
     [c + "_ci95" for c in REPLICA_STATS] + [q + "_settled" for q in DRIFT_QUANTITIES]
 
@@ -280,6 +286,9 @@ def _row(name, a):
             "fraction_in_rouleaux": sh.get("fraction_in_rouleaux", nan),
             "mean_rouleau_size": sh.get("mean_rouleau_size", nan), "asphericity_mean": sh.get("asphericity_mean", nan),
             "contact_distance": (fr[0].get("contact_rule") or {}).get("distance", fr[0].get("cutoff", nan)),
+            "mean_l_oblique": a.get("pores_oblique", {}).get("mean_l", nan),
+            "sem_l_oblique": a.get("pores_oblique", {}).get("sem_l", nan),
+            "spanning_fraction_oblique": a.get("pores_oblique", {}).get("spanning_fraction", nan),
             **_drifts(a)}
     # a number that was NaN is null in analysis.json: nan again here
     return {k: (nan if v is None and k != "kind" else v) for k, v in row.items()}
@@ -293,7 +302,8 @@ def combine_replicas(rows) -> list:
     the last third within the 95 % interval)."""
     from .stats import t_interval
 
-    errs = {"mean_l": "sem_l", "p_phi": "p_phi_sem", "k": "k_err", "k_fix": "k_fix_err"}
+    errs = {"mean_l": "sem_l", "p_phi": "p_phi_sem", "k": "k_err", "k_fix": "k_fix_err",
+            "mean_l_oblique": "sem_l_oblique"}
     out = []
     for name in sorted({r["case"] for r in rows}):
         rr = sorted((r for r in rows if r["case"] == name), key=lambda r: r["replica"])

@@ -93,6 +93,9 @@ def register_cli(subparsers) -> None:
     p.add_argument("--gap", type=nonneg_float, default=None,
                    help="contact-gap distance: space between two cells closer than this is not a pore "
                         "(default (26/7)^(1/6) sigma = 0.747 um; 0 = off)")
+    p.add_argument("--oblique", action="store_true",
+                   help="lines along the lattice directions (3,2) and (-2,3) instead of x and y: closed lines "
+                        "3.6 box lengths long, whose chords the box does not cut (gel.pores, 'Oblique lines')")
     p.add_argument("--csv", default=None, help="write every chord (step, direction, z, position, start, length)")
     p.add_argument("--png", default=None, help="draw the pore-size distribution")
     p.set_defaults(func=_pores)
@@ -180,8 +183,11 @@ def register_cli(subparsers) -> None:
 def _pores(a):
     from . import pores, plots
     frames, F = _frames(a)
-    samples = [pores.pore_chords(f.X, F, f.L, n_slices=a.slices, n_lines=a.lines, step=f.step, gap=a.gap)
-               for f in frames]
+    dirs = pores.OBLIQUE_DIRECTIONS if a.oblique else (0, 1)
+    names = {2 + i: f"{q},{p}" for i, (q, p) in enumerate(pores.OBLIQUE_DIRECTIONS)} if a.oblique else \
+        {0: "x", 1: "y"}
+    samples = [pores.pore_chords(f.X, F, f.L, n_slices=a.slices, n_lines=a.lines, step=f.step, gap=a.gap,
+                                 directions=dirs) for f in frames]
     s = pores.summarise(samples, spanning=a.with_spanning)
     if a.csv:
         import csv
@@ -189,7 +195,7 @@ def _pores(a):
             w = csv.writer(fh)
             w.writerow(["step", "direction", "z", "line_pos", "start", "length", "spanning"])
             for sm in samples:
-                for row in zip(np.full(len(sm.length), sm.step), np.where(sm.direction == 0, "x", "y"), sm.z,
+                for row in zip(np.full(len(sm.length), sm.step), [names[int(d)] for d in sm.direction], sm.z,
                                sm.line_pos, sm.start, sm.length, sm.spanning.astype(int)):
                     w.writerow(list(row))
     if a.png:

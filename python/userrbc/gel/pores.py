@@ -26,6 +26,16 @@ Lines that meet no cell
     convention, reported as ``mean_l_with_spanning``).  Also reported: the Cauchy estimator (total void length /
     number of chords), which for isotropic geometries equals 4·V_void/S.
 
+Oblique lines: the box-size bias of the lines along x and y
+    A line along x closes on itself after one box length: a chord longer than the box cannot exist, and the
+    lines that would hold one are left out as meeting no cell.  ⟨l⟩ of the axis lines therefore grows with the
+    box wherever chords of the order of the box are common, whatever the structure does.  The paper's (50 µm)³
+    box keeps that small; a 16–36 µm box does not.  Lines of an oblique lattice direction (q, p) of the slice
+    close only after |(q·Lx, p·Ly)|: with :data:`OBLIQUE_DIRECTIONS`, √13 = 3.6 box lengths.  Their chords are
+    cut 3.6× later, and few of them meet no cell.  In a large box both kinds of lines give the same ⟨l⟩ (the
+    chord statistics of an isotropic slice do not depend on the direction).  The analysis reports both:
+    ``pores`` (the paper's lines, the campaign's ⟨l⟩) and ``pores_oblique`` (:mod:`userrbc.gel.analyse`).
+
 The crossings are exact (:func:`userrbc.gel.geometry.line_crossings`); the positions of the lines are offset by
 tiny irrational fractions of a spacing (golden-ratio based) so that they do not fall on symmetry planes of
 constructed geometries.
@@ -41,7 +51,7 @@ import numpy as np
 from . import geometry as G
 from .contact import gap_distance
 
-__all__ = ["PoreSample", "ContactGaps", "split_at_gaps", "pore_chords", "pore_sizes", "summarise", "histogram",
+__all__ = ["PoreSample", "ObliqueFrame", "oblique_frame", "OBLIQUE_DIRECTIONS", "ContactGaps", "split_at_gaps", "pore_chords", "pore_sizes", "summarise", "histogram",
            "block_sem", "slice_sections"]
 
 _OFF = (0.5 + 1e-4 * (math.sqrt(5) - 1) / 2, 0.5 + 1e-4 * (math.sqrt(2) - 1))
@@ -82,6 +92,48 @@ def _flatten(X, faces):
     nc, nv, _ = X.shape
     F = (np.asarray(faces)[None] + (np.arange(nc) * nv)[:, None, None]).reshape(-1, 3)
     return X.reshape(-1, 3), F
+
+
+@dataclass
+class ObliqueFrame:
+    """The closed lines of lattice direction (q, p) on the periodic slice (coprime integers): the straight line
+    along e1 = (q·Lx, p·Ly) closes on itself after ``length`` = |e1|, and the parallel closed lines lie
+    ``spacing`` = Lx·Ly/|e1| apart (they tile the slice).  ``M`` maps (x, y) to (a, b): a the distance along the
+    lines, b the distance across them; in (a, b) the slice is the rectangular periodic cell length × spacing
+    (M is the shear that sends the lattice basis e1, e2 to its sides, det M = 1, e2 = (r·Lx, s·Ly) with
+    q·s − p·r = 1), so the lines are axis lines of that cell.  ``Minv`` maps back."""
+    q: int
+    p: int
+    length: float
+    spacing: float
+    M: np.ndarray
+    Minv: np.ndarray
+
+
+def oblique_frame(q: int, p: int, L) -> ObliqueFrame:
+    """:class:`ObliqueFrame` of lattice direction (q, p) in a box of lengths ``L`` (only Lx, Ly are used)."""
+    q, p = int(q), int(p)
+    if math.gcd(q, p) != 1:
+        raise ValueError(f"an oblique direction (q, p) needs coprime integers, got ({q}, {p})")
+    # extended Euclid: q·s − p·r = 1
+    def egcd(a, b):
+        if b == 0:
+            return (a, 1, 0)
+        g, x, y = egcd(b, a % b)
+        return (g, y, x - (a // b) * y)
+    g, x, y = egcd(q, p)              # q·x + p·y = g = ±1
+    s_, r_ = x * g, -y * g            # q·s − p·r = g² = 1
+    Lx, Ly = float(L[0]), float(L[1])
+    B = np.array([[q * Lx, r_ * Lx], [p * Ly, s_ * Ly]])      # columns e1, e2
+    length = float(math.hypot(q * Lx, p * Ly))
+    spacing = Lx * Ly / length
+    M = np.diag([length, spacing]) @ np.linalg.inv(B)
+    return ObliqueFrame(q, p, length, spacing, M, np.linalg.inv(M))
+
+
+#: the oblique lines of the unclipped pore size (``pores_oblique`` in analysis.json): two perpendicular lattice
+#: directions, 33.7° and 123.7° from x in a cubic box; their closed lines are √13 = 3.6 box lengths long
+OBLIQUE_DIRECTIONS = ((3, 2), (-2, 3))
 
 
 class ContactGaps:
@@ -214,7 +266,10 @@ def pore_chords(X, faces, L, n_slices: int = 10, n_lines: int = 100, z_values=No
                 step: int = 0, gap=None, gap_resolution: float = 0.05, gap_spacing: float = 0.1) -> PoreSample:
     """Chords of one configuration.  ``X`` (ncell, nv, 3) contiguous cell vertices, ``faces`` the template
     faces, ``L`` box lengths.  ``z_values`` overrides the evenly spaced slices (must then be evenly spaced too,
-    or is handled slice by slice).  ``gap``: the contact-gap distance (default
+    or is handled slice by slice).  ``directions``: 0 (lines along x), 1 (along y) or lattice directions (q, p)
+    of coprime integers (the closed oblique lines of :class:`ObliqueFrame`, about ``n_lines`` × Ly/|e1| of them
+    per slice, so that every direction has about the same total length per box length; chord direction codes 2,
+    3, ... in the order given).  ``gap``: the contact-gap distance (default
     :func:`~userrbc.gel.contact.gap_distance` of σ = 0.6 µm; 0 = no gap rule; module docstring)."""
     L = np.broadcast_to(np.asarray(L, float), (3,))
     gap = gap_distance() if gap is None else float(gap)
@@ -234,44 +289,70 @@ def pore_chords(X, faces, L, n_slices: int = 10, n_lines: int = 100, z_values=No
     bad = 0
     gl, ngap, ncut = 0.0, 0, 0
     for (z0, dz, nz) in groups:
-        for d in directions:
-            if d == 0:      # lines along x: u = y (many), v = z (slices)
-                dy = L[1] / n_lines
-                g = G.LineGrid(0, _OFF[0] * dy, dy, n_lines, z0, dz, nz)
-                ln, t, s = G.line_crossings(V, F, L, g)
-                ch = G.chords(ln, t, s, g.n, L[0])
+        for di, d in enumerate(directions):
+            if isinstance(d, (tuple, list)):        # an oblique lattice direction (q, p) of the slice
+                fr = oblique_frame(d[0], d[1], L)
+                Vd = np.column_stack([V[:, :2] @ fr.M.T, V[:, 2]])
+                La = fr.length
+                nb = max(1, int(round(n_lines * fr.spacing / L[1])))
+                db = fr.spacing / nb
+                g = G.LineGrid(0, _OFF[0] * db, db, nb, z0, dz, nz)
+                ln, t, s = G.line_crossings(Vd, F, np.array([fr.length, fr.spacing, L[2]]), g)
+                ch = G.chords(ln, t, s, g.n, La)
                 j, k = np.divmod(ch.line, g.nv)
                 pos, zz = g.u0 + j * g.du, g.v0 + k * g.dv
-            else:           # lines along y: u = z (slices), v = x (many)
-                dx = L[0] / n_lines
-                g = G.LineGrid(1, z0, dz, nz, _OFF[0] * dx, dx, n_lines)
-                ln, t, s = G.line_crossings(V, F, L, g)
-                ch = G.chords(ln, t, s, g.n, L[1])
-                j, k = np.divmod(ch.line, g.nv)
-                zz, pos = g.u0 + j * g.du, g.v0 + k * g.dv
+                code = 2 + di
+
+                def real(tt, pos_i, fr=fr):
+                    return np.column_stack([tt, pos_i]) @ fr.Minv.T
+            elif d in (0, 1):
+                La = float(L[d])
+                code = d
+                if d == 0:      # lines along x: u = y (many), v = z (slices)
+                    dy = L[1] / n_lines
+                    g = G.LineGrid(0, _OFF[0] * dy, dy, n_lines, z0, dz, nz)
+                    ln, t, s = G.line_crossings(V, F, L, g)
+                    ch = G.chords(ln, t, s, g.n, La)
+                    j, k = np.divmod(ch.line, g.nv)
+                    pos, zz = g.u0 + j * g.du, g.v0 + k * g.dv
+                else:           # lines along y: u = z (slices), v = x (many)
+                    dx = L[0] / n_lines
+                    g = G.LineGrid(1, z0, dz, nz, _OFF[0] * dx, dx, n_lines)
+                    ln, t, s = G.line_crossings(V, F, L, g)
+                    ch = G.chords(ln, t, s, g.n, La)
+                    j, k = np.divmod(ch.line, g.nv)
+                    zz, pos = g.u0 + j * g.du, g.v0 + k * g.dv
+
+                def real(tt, pos_i, d=d):
+                    P = np.empty((len(tt), 2))
+                    P[:, d], P[:, 1 - d] = tt, pos_i
+                    return P
+            else:
+                raise ValueError(f"pore_chords: a direction is 0 (x), 1 (y) or a pair (q, p) of coprime integers, "
+                                 f"got {d!r}")
             length, start, span = ch.length, ch.start, ch.spanning
             if gaps is not None:
-                def points_of(i, tt, d=d, pos=pos, zz=zz):
-                    P = np.empty((len(i), 3))
-                    P[:, d], P[:, 1 - d], P[:, 2] = tt, pos[i], zz[i]
-                    return P
+                def points_of(i, tt, pos=pos, zz=zz, real=real):
+                    return np.column_stack([real(tt, pos[i]), zz[i]])
                 par, st, le, glen = split_at_gaps(length, start, points_of, gaps.contains, gap_resolution,
                                                   circular=span)
                 gl += float(glen.sum())
                 ngap += int(np.sum(glen >= length - 1e-9 * np.maximum(1.0, length)))
                 ncut += int(np.sum((glen > 0) & (glen < length - 1e-9 * np.maximum(1.0, length))))
                 touched = glen > 0
-                st = st - np.floor(st / L[d]) * L[d]
+                st = st - np.floor(st / La) * La
                 length, start, span = le, st, span[par] & ~touched[par]
                 pos, zz = pos[par], zz[par]
-            parts.append((length, np.full(len(length), d), zz, pos, start, span))
+            parts.append((length, np.full(len(length), code), zz, pos, start, span))
             vl += float(np.sum(length))
             nl += g.n
-            tl += g.n * float(L[d])
+            tl += g.n * La
             bad += len(ch.bad_lines)
     cat = [np.concatenate([p[i] for p in parts]) for i in range(6)]
     return PoreSample(cat[0], cat[1].astype(np.int64), cat[2], cat[3], cat[4], cat[5].astype(bool), vl, nl, step,
-                      tl, bad, gap_length=gl, n_gap_chords=ngap, n_cut_chords=ncut, gap=gap)
+                      tl, bad, meta={"directions": [list(d) if isinstance(d, (tuple, list)) else int(d)
+                                                    for d in directions]},
+                      gap_length=gl, n_gap_chords=ngap, n_cut_chords=ncut, gap=gap)
 
 
 def pore_sizes(frames, faces, n_slices=10, n_lines=100, directions=(0, 1)) -> list:
