@@ -17,13 +17,17 @@
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
+#   replicas: the central claims (k and <l> rise from eps = 0 to 4.4 kBT at phi = 0.25 and 0.35) with
+#           MORE_REPLICAS (default 6) replicas: both stages exactly as the campaign (campaign_args.sh) at eps = 0
+#           and 4.4 only, into $CHECKS/replicas/{gel,flow}, and the claim table there; replicas 0-2 are the
+#           campaign's own packings and noise.
 #   regime: k of the campaign's phi = 0.25 gels at eps = 0 and 4.4 kBT with the cells frozen (in.suspension
 #           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
 #           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
 #           REGIME_REPLICAS (default 1) replicas.
-# Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|validate14|ageing|regime]...   (default box, boxk, ageing).
+# Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|validate14|ageing|replicas|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=$FLOW_STEPS VAL_EPS=0,4.4 VAL_STEPS=4300.
+# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=$FLOW_STEPS VAL_EPS=0,4.4 VAL_STEPS=4300 MORE_REPLICAS=6.
 # Resumable like every sweep; on an idle 2-core machine (22 Dec 2026) about 14 min (box), 22 min (boxk),
 # 24 min (box36), 20 min (validate), 20 min per eps (validate14), 11 min (ageing) and 12 min (regime, 8 runs of
 # 6300 steps).
@@ -95,6 +99,17 @@ for check in "${@:-box boxk ageing}"; do
         $PY "$ROOT/examples/trends/compare.py" --out "$CHECKS/ageing" --group "rbc phi=0.25" \
             "12s=$CAMPAIGN/gel" "36s=$CHECKS/age36"
         ;;
+      replicas)
+        (
+          OUT=$CHECKS/replicas BOX=16 REPLICAS=${MORE_REPLICAS:-6} EPS=0,4.4 GEL_PHI=0.25,0.35 FLOW_PHI=0.25,0.35
+          EXTRAS=none
+          # shellcheck source=campaign_args.sh
+          source "$ROOT/examples/trends/campaign_args.sh"
+          $PY -m userrbc sweep run "${GEL_ARGS[@]}" --lmp "$LMP" --np "$NP"
+          $PY -m userrbc sweep run "${FLOW_ARGS[@]}" --lmp "$LMP" --np "$NP"
+          $PY -m userrbc gel claims "${CLAIMS_ARGS[@]}"
+        )
+        ;;
       regime)
         for run in "s1 1 bounce" "s4 4 bounce" "s16 16 bounce" "s16wca 16 wca"; do
           set -- $run
@@ -106,7 +121,8 @@ for check in "${@:-box boxk ageing}"; do
             "Re8.7=$CHECKS/frozen_s16" "Re2.2=$CHECKS/frozen_s4" "Re0.54=$CHECKS/frozen_s1" \
             "Re8.7-wca=$CHECKS/frozen_s16wca"
         ;;
-      *) echo "run_checks: unknown check '$c' (box, boxk, box36, validate, validate14, ageing, regime)" >&2; exit 2 ;;
+      *) echo "run_checks: unknown check '$c' (box, boxk, box36, validate, validate14, ageing, replicas, regime)" >&2
+         exit 2 ;;
     esac
   done
 done

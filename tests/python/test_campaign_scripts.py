@@ -120,5 +120,5 @@ def test_run_checks_refuses_unknown_checks_and_box36_without_box(tmp_path):
     p = subprocess.run(["bash", checks, "box36"], env=e, capture_output=True, text=True)
     assert p.returncode == 1 and "box36 needs box first" in p.stderr
     p = subprocess.run(["bash", checks, "box48"], env=e, capture_output=True, text=True)
-    assert p.returncode == 2 and "unknown check 'box48' (box, boxk, box36, validate, validate14, ageing, regime)" in p.stderr
+    assert p.returncode == 2 and "unknown check 'box48' (box, boxk, box36, validate, validate14, ageing, replicas, regime)" in p.stderr
     assert not (camp / "checks").exists()

@@ -106,3 +106,15 @@ def test_extra_rows_fill_missing_groups_only():
     cl = {c["id"]: c for c in evaluate_claims(flowing, None, gel)}
     assert cl["rigid_flattens"]["verdict"] == "yes" and cl["spheres_above_then_saturate"]["verdict"] == "yes"
     assert cl["l_rises_0.25"]["evidence"] == {c["id"]: c for c in evaluate_claims(rows)}["l_rises_0.25"]["evidence"]
+
+
+def test_oblique_l_is_evidence_beside_the_papers_l_not_the_verdict():
+    """The ⟨l⟩-rise claims report the oblique lines' paired change too; the verdict stays the paper's ⟨l⟩."""
+    rows, static = paper_like()
+    for r in rows:
+        if r["group"] == "rbc phi=0.25":
+            r["mean_l_oblique"] = r["mean_l"] * 1.2 - 0.5 * r["eps"]     # falls where the paper's rises
+    c = {x["id"]: x for x in evaluate_claims(rows, static)}
+    assert c["l_rises_0.25"]["verdict"] == "yes"
+    assert "mean_l_oblique(4.4) − mean_l_oblique(0) paired = -1.14" in c["l_rises_0.25"]["evidence"]
+    assert "oblique" not in c["l_rises_0.35"]["evidence"]

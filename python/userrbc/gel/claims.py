@@ -72,7 +72,8 @@ def _epss(rows):
 
 
 def _at(rows, eps, q):
-    return {int(r["replica"]): _f(r[q]) for r in rows if abs(_f(r["eps"]) - eps) < 1e-9 and math.isfinite(_f(r[q]))}
+    return {int(r["replica"]): _f(r.get(q)) for r in rows
+            if abs(_f(r["eps"]) - eps) < 1e-9 and math.isfinite(_f(r.get(q)))}
 
 
 def _level(rows, eps, q):
@@ -132,6 +133,14 @@ def evaluate_claims(rows, static_rows=None, extra_rows=None) -> list:
         g, name = _group(rows, phi)
         for q, cid, unit in (("k", f"k_rises_{phi:g}", " µm²"), ("mean_l", f"l_rises_{phi:g}", " µm")):
             out[cid] = _rise(g, name, q, unit) if g else ("not measured", f"no cases of '{name}'", "")
+        # beside the paper's ⟨l⟩, the same change on the oblique lines that the box does not cut (evidence only;
+        # the verdict is the paper's quantity)
+        ee = _epss(g) if g else []
+        d = _paired(g, ee[0], ee[-1], "mean_l_oblique") if len(ee) >= 2 else {"n": 0}
+        if d["n"]:
+            v, ev, gr = out[f"l_rises_{phi:g}"]
+            out[f"l_rises_{phi:g}"] = (v, ev + f"; on oblique lines (gel.pores): mean_l_oblique({ee[-1]:g}) − "
+                                       f"mean_l_oblique({ee[0]:g}) paired = {_fmt(d, ' µm')}", gr)
     # Carman-Kozeny: k = A + B<l>^2 on the case means of every flowing RBC group
     from .stats import FitRefused, fit_k_l2
     ev, verdicts, used = [], [], []
