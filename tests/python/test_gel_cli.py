@@ -65,6 +65,15 @@ def test_gel_pores_percolation_shape_structure(rundir):
     # the slices miss the balls: every line meets no cell, which is no chord (not a box-length pore)
     assert p["n_chords"] == 0 and p["n_spanning"] == p["n_lines"] and p["spanning_fraction"] == 1.0
     assert os.path.getsize(d / "p.png") > 1000 and open(d / "c.csv").readline().startswith("step,direction")
+    # oblique lines: per-direction means by lattice direction, the csv names the directions
+    r = run("pores", str(d / "dump.cells.0"), "--template", str(mol), "--slices", "5", "--lines", "30",
+            "--oblique", "-o", str(d / "po.json"), "--csv", str(d / "co.csv"))
+    assert r.returncode == 0, r.stderr
+    po = json.load(open(d / "po.json"))
+    assert po["n_chords"] > 0 and po["bad_lines"] == 0 and "mean_l_x" not in po
+    assert po["mean_l_3,2"] > 0 and po["mean_l_-2,3"] > 0
+    import csv
+    assert {row["direction"] for row in csv.DictReader(open(d / "co.csv"))} == {"3,2", "-2,3"}
     r = run("percolation", str(d / "dump.cells.0"), "--template", str(mol), "--eps", "2.5",
             "-o", str(d / "q.json"))
     assert r.returncode == 0, r.stderr

@@ -189,6 +189,10 @@ def _pores(a):
     samples = [pores.pore_chords(f.X, F, f.L, n_slices=a.slices, n_lines=a.lines, step=f.step, gap=a.gap,
                                  directions=dirs) for f in frames]
     s = pores.summarise(samples, spanning=a.with_spanning)
+    for c, v in s.pop("mean_l_by_direction").items():          # mean_l_x, mean_l_y or mean_l_3,2, mean_l_-2,3
+        s[f"mean_l_{names[int(c)]}"] = v
+    if a.oblique:
+        s.pop("mean_l_x"), s.pop("mean_l_y")
     if a.csv:
         import csv
         with open(a.csv, "w", newline="") as fh:

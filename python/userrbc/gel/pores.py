@@ -411,6 +411,8 @@ def summarise(samples, spanning=False, n_blocks=5) -> dict:
         "median_l": float(np.median(allL[use])) if use.any() else float("nan"),
         "mean_l_x": m(use & (dirs == 0)),
         "mean_l_y": m(use & (dirs == 1)),
+        # per direction code (0 = x, 1 = y, 2, 3, ... the oblique directions in the order given to pore_chords)
+        "mean_l_by_direction": {str(int(c)): m(use & (dirs == c)) for c in np.unique(dirs)},
         "mean_l_with_spanning": m(np.ones(len(allL), bool)),
         "cauchy_l": float(sum(s.void_length for s in samples)) / max(1, int(fin.sum())),
         "n_chords": int(use.sum()),
