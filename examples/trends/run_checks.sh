@@ -17,17 +17,18 @@
 #   ageing: the phi = 0.25 RBC gels at eps = 1.25 and 2.5 kBT (the ones that arrest slowest) aged 3x longer
 #           (36 s), same packings and noise as the campaign's, so they continue its 12 s trajectories:
 #           does <l> still move between 12 and 36 s?
-#   replicas: the central claims (k and <l> rise from eps = 0 to 4.4 kBT at phi = 0.25 and 0.35) with
-#           MORE_REPLICAS (default 6) replicas: both stages exactly as the campaign (campaign_args.sh) at eps = 0
-#           and 4.4 only, into $CHECKS/replicas/{gel,flow}, and the claim table there; replicas 0-2 are the
-#           campaign's own packings and noise.
+#   replicas: the central claims (k and <l> rise from eps = 0 to 4.4 kBT at phi = MORE_PHI, default 0.25 and
+#           0.35) with MORE_REPLICAS (default 6) replicas: both stages exactly as the campaign
+#           (campaign_args.sh) at eps = 0 and 4.4 only, into $CHECKS/replicas/{gel,flow}, and the claim table
+#           there; replicas 0-2 are the campaign's own packings and noise.
 #   regime: k of the campaign's phi = 0.25 gels at eps = 0 and 4.4 kBT with the cells frozen (in.suspension
 #           -var frozen 1), at sed_scale 1, 4 and 16 (deck Re 0.54, 2.2, 8.7): is k converged in Re (changes
 #           below 5 % when Re is divided by 4)?  And at sed_scale 16 with the WCA wall instead of bounce-back.
 #           REGIME_REPLICAS (default 1) replicas.
 # Usage: examples/trends/run_checks.sh [box|boxk|box36|validate|validate14|ageing|replicas|regime]...   (default box, boxk, ageing).
 # Settings: CAMPAIGN=runs/trends (the campaign's OUT) CHECKS=$CAMPAIGN/checks NP=2 LMP=build/lmp_rbc REPLICAS=3
-# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=$FLOW_STEPS VAL_EPS=0,4.4 VAL_STEPS=4300 MORE_REPLICAS=6.
+# GEL_STEPS=21400 FLOW_STEPS=4000 BOXK_STEPS=$FLOW_STEPS VAL_EPS=0,4.4 VAL_STEPS=4300 MORE_REPLICAS=6
+# MORE_PHI=0.25,0.35.
 # Resumable like every sweep; on an idle 2-core machine (22 Dec 2026) about 14 min (box), 22 min (boxk),
 # 24 min (box36), 20 min (validate), 20 min per eps (validate14), 11 min (ageing) and 12 min (regime, 8 runs of
 # 6300 steps).
@@ -101,7 +102,8 @@ for check in "${@:-box boxk ageing}"; do
         ;;
       replicas)
         (
-          OUT=$CHECKS/replicas BOX=16 REPLICAS=${MORE_REPLICAS:-6} EPS=0,4.4 GEL_PHI=0.25,0.35 FLOW_PHI=0.25,0.35
+          OUT=$CHECKS/replicas BOX=16 REPLICAS=${MORE_REPLICAS:-6} EPS=0,4.4 GEL_PHI=${MORE_PHI:-0.25,0.35}
+          FLOW_PHI=$GEL_PHI
           EXTRAS=none
           # shellcheck source=campaign_args.sh
           source "$ROOT/examples/trends/campaign_args.sh"
