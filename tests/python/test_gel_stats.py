@@ -137,6 +137,7 @@ def _fake_case(root, name, base, replica, eps, mean_l, k, p_phi):
             "case_base": base}
     json.dump(case, open(d / "case.json", "w"))
     a = {"case": case, "pores": {"n_frames": 5, "mean_l": mean_l, "sem_l": 0.01},
+         "pores_oblique": {"mean_l": 1.1 * mean_l, "sem_l": 0.01, "spanning_fraction": 0.0},
          "percolation": {"p_phi": p_phi, "p_phi_sem": 0.1},
          "percolation_frames": [{"contact_rule": {"distance": 0.7467 if eps else 0.0}}],
          "permeability": {"k": k, "k_err": 0.005, "k_drifting": False}}
@@ -161,13 +162,15 @@ def test_case_table_reports_replica_means_and_intervals(tmp_path):
     assert rows["rbc_phi0.25_eps0"]["p_phi"] == 0.0
     with open(tmp_path / "report" / "table.csv") as fh:
         t = list(csv.DictReader(fh))
-    assert len(t) == 2 and {"n_replicas", "mean_l_ci95", "k_ci95", "p_phi_ci95"} <= set(t[0])
+    assert len(t) == 2 and {"n_replicas", "mean_l_ci95", "k_ci95", "p_phi_ci95", "mean_l_oblique_ci95"} <= set(t[0])
+    for row in t:                                       # the oblique lines' <l> is reported beside the paper's
+        assert float(row["mean_l_oblique"]) == pytest.approx(1.1 * float(row["mean_l"]))
     with open(tmp_path / "report" / "replicas.csv") as fh:
         assert len(list(csv.DictReader(fh))) == 6
     # two points per group: the fit is refused with its reason, the figure still drawn
     f = json.load(open(tmp_path / "report" / "table.json"))["fits_k_A_plus_B_l2"]["rbc phi=0.25"]
     assert "refused" in f and "at least 4" in f["refused"]
-    for png in ("k_l.png", "l_eps.png", "pphi_eps.png", "k_eps.png"):
+    for png in ("k_l.png", "l_eps.png", "l_oblique_eps.png", "pphi_eps.png", "k_eps.png"):
         assert os.path.getsize(tmp_path / "report" / png) > 5000
 
 

@@ -275,6 +275,8 @@ def sweep_plots(rows, outdir, fits=None, dpi=150):
     made = {}
     specs = [("k_eps.png", "eps", "k", "k_err", "ε (kBT)", "permeability k (µm²)"),
              ("l_eps.png", "eps", "mean_l", "sem_l", "ε (kBT)", "<l> (µm)"),
+             ("l_oblique_eps.png", "eps", "mean_l_oblique", "sem_l_oblique", "ε (kBT)",
+              "<l> on oblique lines (µm)"),
              ("pphi_eps.png", "eps", "p_phi", "p_phi_sem", "ε (kBT)", "percolation probability p_φ"),
              ("xi_eps.png", "eps", "correlation_length", None, "ε (kBT)", "void correlation length ξ (µm)")]
     for name, x, y, ye, xl, yl in specs:
