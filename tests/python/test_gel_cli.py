@@ -101,7 +101,8 @@ def test_gel_pictures_permeability_and_analyse(rundir):
         raise AssertionError(f"bare {c} in the JSON output")
     a = json.loads((d / "analysis" / "analysis.json").read_text(), parse_constant=no_nan)    # valid JSON
     assert a["percolation"]["p_x"] == 1.0 and a["permeability"]["k"] > 0
-    for f in ("snapshot.png", "slice_chords.png", "pore_sizes.png", "chords.csv", "movie.mp4", "k_series.png"):
+    for f in ("snapshot.png", "slice_chords.png", "pore_sizes.png", "chords.csv", "chords_oblique.csv", "movie.mp4",
+              "k_series.png"):
         assert os.path.exists(d / "analysis" / f), f
     r = run("figures", str(d.parent))
     assert r.returncode == 0, r.stderr

@@ -108,3 +108,42 @@ def test_axis_lines_are_biased_low_in_a_small_box_and_oblique_lines_are_not():
     assert exact == pytest.approx(0.5 * L, rel=0.05)
     assert np.mean(ob) == pytest.approx(exact, rel=0.05)
     assert np.mean(ax) < 0.9 * exact
+
+
+def test_one_contact_gap_test_serves_the_axis_and_the_oblique_lines():
+    """A :class:`ContactGaps` built once gives the chords that each call would give with its own."""
+    L = 12.0
+    X, F = plates(stack(0, [0.6, 0.7]))
+    g = pores.ContactGaps(X, F, [L, L, L], pores.gap_distance())
+    for dirs in ((0, 1), pores.OBLIQUE_DIRECTIONS):
+        own = pores.pore_chords(X, F, L, n_slices=6, n_lines=48, directions=dirs)
+        shared = pores.pore_chords(X, F, L, n_slices=6, n_lines=48, directions=dirs, gaps=g)
+        assert own.n_gap_chords > 0 and shared.gap == own.gap
+        for f in ("length", "direction", "z", "line_pos", "start", "spanning"):
+            assert np.array_equal(getattr(own, f), getattr(shared, f)), f
+        assert (shared.gap_length, shared.n_gap_chords, shared.n_cut_chords) == \
+            (own.gap_length, own.n_gap_chords, own.n_cut_chords)
+    # the test given is the one used: at 0.65 µm the 0.7 µm gap is a pore again
+    g65 = pores.ContactGaps(X, F, [L, L, L], 0.65)
+    own = pores.pore_chords(X, F, L, n_slices=6, n_lines=48, gap=0.65)
+    shared = pores.pore_chords(X, F, L, n_slices=6, n_lines=48, gaps=g65)
+    assert shared.gap == 0.65 and np.array_equal(own.length, shared.length)
+    assert shared.gap_length < pores.pore_chords(X, F, L, n_slices=6, n_lines=48, gaps=g).gap_length
+    with pytest.raises(ValueError, match="built for 0.7467"):
+        pores.pore_chords(X, F, L, gap=0.5, gaps=g)
+    with pytest.raises(ValueError, match="box"):
+        pores.pore_chords(X, F, 13.0, gaps=g)
+
+
+def test_chords_csv_names_the_directions(tmp_path):
+    X, F = two_spheres()
+    xy = pores.pore_chords(X, F, 10.0, n_slices=3, n_lines=20, gap=0)
+    ob = pores.pore_chords(X, F, 10.0, n_slices=3, n_lines=20, gap=0, directions=pores.OBLIQUE_DIRECTIONS)
+    assert xy.direction_names() == {0: "x", 1: "y"}
+    assert ob.direction_names() == {2: "3,2", 3: "-2,3"}
+    import csv
+    pores.write_chords_csv([xy, ob], tmp_path / "c.csv")
+    rows = list(csv.DictReader(open(tmp_path / "c.csv")))
+    assert len(rows) == len(xy.length) + len(ob.length)
+    assert {r["direction"] for r in rows} == {"x", "y", "3,2", "-2,3"}
+    assert sum(float(r["length"]) for r in rows) == pytest.approx(xy.length.sum() + ob.length.sum(), rel=1e-5)

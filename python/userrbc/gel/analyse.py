@@ -159,14 +159,18 @@ def analyse_case(case_dir, every=1, discard=0.5, n_slices=10, n_lines=100, cutof
         res["frames_used"] = [f.step for f in use]
         res["frames_rule"] = {"discard_fraction": discard, "k_stationary_from_step": ks_step,
                               "first_step_used": int(use[0].step)}
-        samples = [PO.pore_chords(f.X, F, f.L, n_slices=n_slices, n_lines=n_lines, step=f.step) for f in use]
+        # each frame on the x/y lines and on oblique closed lines 3.6 box lengths long (chords not cut at the box
+        # length); the contact-gap test of a frame is built once for both
+        samples, oblique = [], []
+        for f in use:
+            g = PO.ContactGaps(f.X, F, f.L, PO.gap_distance())
+            samples.append(PO.pore_chords(f.X, F, f.L, n_slices=n_slices, n_lines=n_lines, step=f.step, gaps=g))
+            oblique.append(PO.pore_chords(f.X, F, f.L, n_slices=n_slices, n_lines=n_lines, step=f.step, gaps=g,
+                                          directions=PO.OBLIQUE_DIRECTIONS))
         res["pores"] = PO.summarise(samples)       # lines that meet no cell apart, contact gaps not pores
         res["pores_with_spanning"] = {k: v for k, v in PO.summarise(samples, spanning=True).items()
                                       if not isinstance(v, (list, dict))}
-        # the same frames on oblique closed lines 3.6 box lengths long: chords not cut at the box length
-        res["pores_oblique"] = PO.summarise([
-            PO.pore_chords(f.X, F, f.L, n_slices=n_slices, n_lines=n_lines, step=f.step,
-                           directions=PO.OBLIQUE_DIRECTIONS) for f in use])
+        res["pores_oblique"] = PO.summarise(oblique)
         res["pores_oblique"]["directions"] = [list(d) for d in PO.OBLIQUE_DIRECTIONS]
         perc = [P.percolation(f.X, f.L, cutoff, step=f.step) for f in use]
         res["percolation"] = P.percolation_probability(perc)
@@ -175,14 +179,8 @@ def analyse_case(case_dir, every=1, discard=0.5, n_slices=10, n_lines=100, cutof
         I = ST.void_field(use[-1].X, F, use[-1].L, grid)
         res["structure"] = ST.structure_summary(I, use[-1].L)
         allL = np.concatenate([s.length[~s.spanning] for s in samples])
-        with open(os.path.join(out_dir, "chords.csv"), "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["step", "direction", "z", "line_pos", "start", "length", "spanning"])
-            for s in samples:
-                for row in zip(np.full(len(s.length), s.step), np.where(s.direction == 0, "x", "y"), s.z,
-                               s.line_pos, s.start, s.length, s.spanning.astype(int)):
-                    w.writerow([row[0], row[1], f"{row[2]:.4f}", f"{row[3]:.4f}", f"{row[4]:.4f}",
-                                f"{row[5]:.5f}", row[6]])
+        PO.write_chords_csv(samples, os.path.join(out_dir, "chords.csv"))
+        PO.write_chords_csv(oblique, os.path.join(out_dir, "chords_oblique.csv"))
         if figures:
             from . import plots
             last = use[-1]

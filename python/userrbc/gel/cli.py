@@ -184,24 +184,16 @@ def _pores(a):
     from . import pores, plots
     frames, F = _frames(a)
     dirs = pores.OBLIQUE_DIRECTIONS if a.oblique else (0, 1)
-    names = {2 + i: f"{q},{p}" for i, (q, p) in enumerate(pores.OBLIQUE_DIRECTIONS)} if a.oblique else \
-        {0: "x", 1: "y"}
     samples = [pores.pore_chords(f.X, F, f.L, n_slices=a.slices, n_lines=a.lines, step=f.step, gap=a.gap,
                                  directions=dirs) for f in frames]
     s = pores.summarise(samples, spanning=a.with_spanning)
+    names = samples[0].direction_names() if samples else {}
     for c, v in s.pop("mean_l_by_direction").items():          # mean_l_x, mean_l_y or mean_l_3,2, mean_l_-2,3
         s[f"mean_l_{names[int(c)]}"] = v
     if a.oblique:
         s.pop("mean_l_x"), s.pop("mean_l_y")
     if a.csv:
-        import csv
-        with open(a.csv, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["step", "direction", "z", "line_pos", "start", "length", "spanning"])
-            for sm in samples:
-                for row in zip(np.full(len(sm.length), sm.step), [names[int(d)] for d in sm.direction], sm.z,
-                               sm.line_pos, sm.start, sm.length, sm.spanning.astype(int)):
-                    w.writerow(list(row))
+        pores.write_chords_csv(samples, a.csv)
     if a.png:
         lengths = np.concatenate([x.length[~x.spanning] for x in samples])
         plots.pore_distributions({os.path.basename(a.dump): lengths}, a.png)

@@ -51,7 +51,7 @@ import numpy as np
 from . import geometry as G
 from .contact import gap_distance
 
-__all__ = ["PoreSample", "ObliqueFrame", "oblique_frame", "OBLIQUE_DIRECTIONS", "ContactGaps", "split_at_gaps",
+__all__ = ["PoreSample", "write_chords_csv", "ObliqueFrame", "oblique_frame", "OBLIQUE_DIRECTIONS", "ContactGaps", "split_at_gaps",
            "pore_chords", "pore_sizes", "summarise", "histogram",
            "block_sem", "slice_sections"]
 
@@ -86,6 +86,30 @@ class PoreSample:
     def cauchy(self):
         n = int(np.sum(~self.spanning))
         return self.void_length / n if n else float("inf")
+
+    def direction_names(self) -> dict:
+        """Direction code → name: 0 → "x", 1 → "y", an oblique (q, p) → "q,p" (from ``meta["directions"]``, the
+        directions given to :func:`pore_chords`; without them the codes 0 and 1 are named and the others kept)."""
+        dirs = self.meta.get("directions")
+        if dirs is None:
+            return {0: "x", 1: "y", **{int(c): str(int(c)) for c in np.unique(self.direction) if c > 1}}
+        return {(2 + i if isinstance(d, (list, tuple)) else int(d)):
+                (f"{int(d[0])},{int(d[1])}" if isinstance(d, (list, tuple)) else "xy"[int(d)])
+                for i, d in enumerate(dirs)}
+
+
+def write_chords_csv(samples, path):
+    """The chords of ``samples`` (:class:`PoreSample`) as CSV: step, direction (x, y or q,p), z, line position,
+    start, length, spanning (1 = the line meets no cell apart)."""
+    import csv
+    with open(path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["step", "direction", "z", "line_pos", "start", "length", "spanning"])
+        for s in samples:
+            names = s.direction_names()
+            for d, z, pos, st, le, sp in zip(s.direction, s.z, s.line_pos, s.start, s.length, s.spanning):
+                w.writerow([int(s.step), names[int(d)], f"{z:.4f}", f"{pos:.4f}", f"{st:.4f}", f"{le:.5f}",
+                            int(sp)])
 
 
 def _flatten(X, faces):
@@ -264,17 +288,29 @@ def split_at_gaps(length, start, points_of, in_gap, resolution: float = 0.05, ci
 
 
 def pore_chords(X, faces, L, n_slices: int = 10, n_lines: int = 100, z_values=None, directions=(0, 1),
-                step: int = 0, gap=None, gap_resolution: float = 0.05, gap_spacing: float = 0.1) -> PoreSample:
+                step: int = 0, gap=None, gap_resolution: float = 0.05, gap_spacing: float = 0.1,
+                gaps=None) -> PoreSample:
     """Chords of one configuration.  ``X`` (ncell, nv, 3) contiguous cell vertices, ``faces`` the template
     faces, ``L`` box lengths.  ``z_values`` overrides the evenly spaced slices (must then be evenly spaced too,
     or is handled slice by slice).  ``directions``: 0 (lines along x), 1 (along y) or lattice directions (q, p)
     of coprime integers (the closed oblique lines of :class:`ObliqueFrame`, about ``n_lines`` × Ly/|e1| of them
     per slice, so that every direction has about the same total length per box length; chord direction codes 2,
     3, ... in the order given).  ``gap``: the contact-gap distance (default
-    :func:`~userrbc.gel.contact.gap_distance` of σ = 0.6 µm; 0 = no gap rule; module docstring)."""
+    :func:`~userrbc.gel.contact.gap_distance` of σ = 0.6 µm; 0 = no gap rule; module docstring).  ``gaps``: a
+    :class:`ContactGaps` of this configuration built once for several calls (its distance is the gap; ``gap``
+    must then be None or equal to it)."""
     L = np.broadcast_to(np.asarray(L, float), (3,))
-    gap = gap_distance() if gap is None else float(gap)
-    gaps = ContactGaps(X, faces, L, gap, gap_spacing) if gap > 0 and len(X) > 1 else None
+    if gaps is not None:
+        if gap is not None and float(gap) != gaps.distance:
+            raise ValueError(f"pore_chords: gap = {gap} but the ContactGaps given were built for {gaps.distance:.4g}")
+        if not np.allclose(gaps.L, L):
+            raise ValueError(f"pore_chords: the ContactGaps given were built for the box {list(gaps.L)}, not {list(L)}")
+        gap = gaps.distance
+        if gap <= 0 or len(X) < 2:
+            gaps = None
+    else:
+        gap = gap_distance() if gap is None else float(gap)
+        gaps = ContactGaps(X, faces, L, gap, gap_spacing) if gap > 0 and len(X) > 1 else None
     V, F = _flatten(X, faces)
     if z_values is None:
         dz = L[2] / n_slices
