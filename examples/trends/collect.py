@@ -14,6 +14,11 @@ and draws
   esr.png          esr predict at 74, 147 and 295 mg/dl from structure.csv beside the paper's fitted h(t)
   MANIFEST.md      date, machine, commit, wall time and core-hours (from the campaign log), what is where, and
                    which points have settled (issue 18's drift criterion: table.csv <q>_settled)
+
+A campaign run in parts (examples/trends/README.md, *A campaign in parts*): each part is its own OUT, collected
+into the same DEST with ``--part NAME``; its report rows are merged with those of the parts collected before (a
+row of the same group, ε and replica is replaced), the reports' ε figures are drawn again, and the claim table
+and structure.csv are made from the merged reports once stage 2 is there.  parts.json records every part.
 """
 import argparse
 import csv
@@ -72,16 +77,80 @@ def series(rows, group, y):
             np.array([num(r, y + "_ci95") for r in rr]))
 
 
-def copy_reports(out, dest):
+#: the keys of a report's rows: a row of the new part replaces the row of an earlier part with the same key
+ROW_KEYS = {"table.csv": ("group", "eps"), "replicas.csv": ("group", "eps", "replica"),
+            "trends.csv": ("group", "quantity", "eps_from", "eps_to"), "timing.csv": ("stage", "case")}
+
+
+def _key(r, cols):
+    return tuple(f"{float(r[c]):g}" if c in ("eps", "eps_from", "eps_to") else str(r[c]) for c in cols)
+
+
+def merge_rows(old, new, cols):
+    """``old`` rows with those that ``new`` has (same key) replaced, then ``new``'s other rows."""
+    nk = {_key(r, cols) for r in new}
+    return [r for r in old if _key(r, cols) not in nk] + list(new)
+
+
+def merge_csv(path, new_rows, cols):
+    old, names = [], []
+    if os.path.exists(path):
+        with open(path, newline="") as fh:
+            rd = csv.DictReader(fh)
+            old, names = list(rd), list(rd.fieldnames or [])
+    rows = merge_rows(old, new_rows, cols)
+    for r in new_rows:
+        names += [k for k in r if k not in names]
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=names, restval="")
+        w.writeheader()
+        w.writerows(rows)
+    return rows
+
+
+def merge_report(src, d):
+    """Merge the report ``src`` into the collected report ``d`` (a campaign collected in parts: examples/trends/
+    README.md, *A campaign in parts*): rows by ROW_KEYS, table.json's rows, replicas, paired trends and fits, the
+    pore-size figures per group; the report's ε figures are then drawn again from the merged rows."""
+    from userrbc.gel import plots
+    for f, cols in ROW_KEYS.items():
+        if f != "timing.csv" and os.path.exists(os.path.join(src, f)):
+            merge_csv(os.path.join(d, f), read_rows(os.path.join(src, f)), cols)
+    new = json.load(open(os.path.join(src, "table.json")))
+    tj = os.path.join(d, "table.json")
+    old = json.load(open(tj)) if os.path.exists(tj) else {}
+    out = dict(new)
+    out["rows"] = merge_rows(old.get("rows", []), new.get("rows", []), ROW_KEYS["table.csv"])
+    out["replicas"] = merge_rows(old.get("replicas", []), new.get("replicas", []), ROW_KEYS["replicas.csv"])
+    out["trends_paired_by_replica"] = merge_rows(old.get("trends_paired_by_replica", []),
+                                                 new.get("trends_paired_by_replica", []), ROW_KEYS["trends.csv"])
+    out["fits_k_A_plus_B_l2"] = {**old.get("fits_k_A_plus_B_l2", {}), **new.get("fits_k_A_plus_B_l2", {})}
+    with open(tj, "w") as fh:
+        json.dump(out, fh, indent=1)
+    for png in glob.glob(os.path.join(src, "pores_*.png")):
+        shutil.copy2(png, d)
+    rows = sorted(out["rows"], key=lambda r: (r["group"], r["eps"]))
+    plots.sweep_plots(rows, d, fits=out["fits_k_A_plus_B_l2"])
+
+
+def copy_reports(out, dest, part=None):
+    """Copy the reports of ``out`` (and every case's log and case.json) to ``dest``.  ``part``: ``out`` is one
+    part of a campaign run in parts; its reports are merged into what ``dest`` holds (merge_report), and a part
+    may lack stage 2."""
     for stage in ("gel", "flow"):
         src = os.path.join(out, stage, "report")
         if not os.path.isdir(src):
+            if part and stage == "flow" and not glob.glob(os.path.join(out, "flow", "*", "case.json")):
+                continue                                       # a part of stage-1 cases only
             raise SystemExit(f"collect: {src} missing: the campaign has not finished")
         d = os.path.join(dest, stage)
         os.makedirs(d, exist_ok=True)
-        for f in REPORT_FILES + tuple(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png"))):
-            if os.path.exists(os.path.join(src, f)):
-                shutil.copy2(os.path.join(src, f), d)
+        if part:
+            merge_report(src, d)
+        else:
+            for f in REPORT_FILES + tuple(os.path.basename(p) for p in glob.glob(os.path.join(src, "*.png"))):
+                if os.path.exists(os.path.join(src, f)):
+                    shutil.copy2(os.path.join(src, f), d)
         logs = os.path.join(dest, "logs", stage)
         os.makedirs(logs, exist_ok=True)
         for case in sorted(glob.glob(os.path.join(out, stage, "*", "case.json"))):
@@ -91,9 +160,28 @@ def copy_reports(out, dest):
             for lg in sorted(glob.glob(os.path.join(cdir, "log.lammps*"))):
                 suffix = lg.rsplit("log.lammps", 1)[1]
                 shutil.copy2(lg, os.path.join(logs, name + (suffix if suffix not in ("", ".0") else "") + ".log"))
-    for f in ("claims.md", "claims.csv", "structure.csv"):
-        if os.path.exists(os.path.join(out, f)):
-            shutil.copy2(os.path.join(out, f), dest)
+    if part:
+        derived(dest)
+    else:
+        for f in ("claims.md", "claims.csv", "structure.csv"):
+            if os.path.exists(os.path.join(out, f)):
+                shutil.copy2(os.path.join(out, f), dest)
+
+
+def derived(dest, note=""):
+    """The claim table and the esr predict table from the collected (merged) reports, as run_campaign.sh makes
+    them from its own (campaign_args.sh CLAIMS_ARGS); nothing while stage 2 is missing."""
+    flow, gel = os.path.join(dest, "flow"), os.path.join(dest, "gel")
+    if not (os.path.exists(os.path.join(flow, "replicas.csv")) and os.path.exists(os.path.join(gel, "replicas.csv"))):
+        return False
+    env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
+    for cmd in (["-m", "userrbc", "gel", "claims", flow, "--static", gel, "--also", gel, "-o", dest],
+                ["-m", "userrbc.esr", "table", flow, "-o", os.path.join(dest, "structure.csv"),
+                 "--note", f"trend campaign collected in parts in {dest}" + (f": {note}" if note else "")]):
+        r = subprocess.run([sys.executable] + cmd, env=env, capture_output=True, text=True)
+        if r.returncode:
+            raise SystemExit(f"collect: {' '.join(cmd)} failed:\n{r.stderr}")
+    return True
 
 
 def trends_figure(dest, path):
@@ -217,8 +305,9 @@ def esr_figure(dest, path):
 LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
 
-def timings(out, path):
-    """Every case's LAMMPS loop times (all segments): timing.csv and the totals per stage."""
+def timings(out, path, part=None):
+    """Every case's LAMMPS loop times (all segments): timing.csv and the totals per stage.  ``part``: the rows
+    are merged into the ``path`` of earlier parts (a column names each row's part) and the totals are over all."""
     rows = []
     for stage in ("gel", "flow"):
         for cdir in sorted(glob.glob(os.path.join(out, stage, "*", ""))):
@@ -232,11 +321,17 @@ def timings(out, path):
                              "steps": steps, "wall_s": round(wall, 2), "core_s": round(core, 2),
                              "core_s_per_atom_step": f"{core / (steps * atoms):.3g}"})
     cols = ["stage", "case", "atoms", "steps", "wall_s", "core_s", "core_s_per_atom_step"]
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=cols)
-        w.writeheader()
-        w.writerows(rows)
-    return {st: (sum(r["wall_s"] for r in rows if r["stage"] == st), sum(r["core_s"] for r in rows if r["stage"] == st),
+    if part:
+        for r in rows:
+            r["part"] = part
+        rows = merge_csv(path, rows, ROW_KEYS["timing.csv"])
+    else:
+        with open(path, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=cols)
+            w.writeheader()
+            w.writerows(rows)
+    return {st: (sum(float(r["wall_s"]) for r in rows if r["stage"] == st),
+                 sum(float(r["core_s"]) for r in rows if r["stage"] == st),
                  sum(1 for r in rows if r["stage"] == st)) for st in ("gel", "flow")}
 
 
@@ -252,6 +347,8 @@ def stationarity(dest):
     third of the run within the 95 % replica interval: table.csv <q>_settled), and the ones that have not."""
     out = []
     for st, qs in (("gel", ("mean_l", "p_phi")), ("flow", ("mean_l", "p_phi", "k"))):
+        if not os.path.exists(os.path.join(dest, st, "table.csv")):
+            continue                                    # a campaign collected in parts, stage 2 still missing
         rows = read_rows(os.path.join(dest, st, "table.csv"))
         if not rows or "k_settled" not in rows[0]:
             continue
@@ -273,28 +370,63 @@ def main(argv=None):
     ap.add_argument("--np", type=int, default=2, help="ranks the campaign ran on (core-hours)")
     ap.add_argument("--wall-s", type=float, help="the campaign's wall time in s (default: from --log)")
     ap.add_argument("--machine-note", default="", help="a line on the machine's state (idle, contended, ...)")
+    ap.add_argument("--part", help="OUT is one part of a campaign run in parts (README, *A campaign in parts*): "
+                                   "merge it into what DEST holds under this name; re-collecting a part replaces it")
     a = ap.parse_args(argv)
+    if a.part is not None and not re.fullmatch(r"[A-Za-z0-9_.-]+", a.part):
+        raise SystemExit(f"collect: --part {a.part!r}: letters, digits, '_', '.' and '-' only")
     os.makedirs(a.dest, exist_ok=True)
-    copy_reports(a.out, a.dest)
-    made = [trends_figure(a.dest, os.path.join(a.dest, "trends.png")),
-            snapshots_figure(a.out, os.path.join(a.dest, "snapshots.png"))]
-    _, esr_rows, assumptions = esr_figure(a.dest, os.path.join(a.dest, "esr.png"))
-    made.append(os.path.join(a.dest, "esr.png"))
-    tot = timings(a.out, os.path.join(a.dest, "timing.csv"))
+    copy_reports(a.out, a.dest, part=a.part)
+    complete = os.path.exists(os.path.join(a.dest, "flow", "table.csv"))
+    made = []
+    if complete:
+        made.append(trends_figure(a.dest, os.path.join(a.dest, "trends.png")))
+    made.append(snapshots_figure(a.out, os.path.join(a.dest, "snapshots.png")))
+    esr_rows, assumptions = [], None
+    if complete:
+        _, esr_rows, assumptions = esr_figure(a.dest, os.path.join(a.dest, "esr.png"))
+        made.append(os.path.join(a.dest, "esr.png"))
+    tot = timings(a.out, os.path.join(a.dest, "timing.csv"), part=a.part)
     wall = a.wall_s or wall_time(a.log)
-    log_dest = os.path.join(a.dest, "campaign.log")
+    log_dest = os.path.join(a.dest, f"campaign_{a.part}.log" if a.part else "campaign.log")
     if a.log and not (os.path.exists(log_dest) and os.path.samefile(a.log, log_dest)):
         shutil.copy2(a.log, log_dest)
     rev = subprocess.run(["git", "-C", ROOT, "rev-parse", "--short", "HEAD"], capture_output=True,
                          text=True).stdout.strip()
     cpu = next((ln.split(":", 1)[1].strip() for ln in open("/proc/cpuinfo") if ln.startswith("model name")), "?")
+    machine = f"{platform.node()}, {os.cpu_count()} cores ({cpu}), {platform.platform()}"
+    parts = {}
+    if a.part:
+        pj = os.path.join(a.dest, "parts.json")
+        parts = json.load(open(pj)) if os.path.exists(pj) else {}
+        parts[a.part] = {"out": a.out, "date": str(datetime.date.today()), "commit": rev, "machine": machine,
+                         "machine_note": a.machine_note, "wall_s": wall, "np": a.np,
+                         "cases": sorted(os.path.basename(os.path.dirname(c)) for st in ("gel", "flow")
+                                         for c in glob.glob(os.path.join(a.out, st, "*", "case.json")))}
+        with open(pj, "w") as fh:
+            json.dump(parts, fh, indent=1)
     with open(os.path.join(a.dest, "MANIFEST.md"), "w") as fh:
-        fh.write(f"# Trend campaign outputs\n\nCollected {datetime.date.today()} from `{a.out}` at commit {rev}.\n"
-                 f"Machine: {platform.node()}, {os.cpu_count()} cores ({cpu}), {platform.platform()}. "
-                 f"{a.machine_note}\n")
-        if wall:
-            fh.write(f"Wall time {wall:.0f} s ({wall / 3600:.2f} h) on {a.np} ranks: "
-                     f"{wall * a.np / 3600:.2f} core-hours.\n")
+        fh.write("# Trend campaign outputs\n\n")
+        if parts:
+            fh.write(f"Collected in {len(parts)} part(s) (`parts.json`; README, *A campaign in parts*)"
+                     + ("" if complete else "; **stage 2 not collected yet: no claim table, k or figures**")
+                     + ":\n")
+            for name, pt in parts.items():
+                w_s = pt.get("wall_s")
+                fh.write(f"- part `{name}`: {len(pt['cases'])} runs, collected {pt['date']} from `{pt['out']}` at "
+                         f"commit {pt['commit']}"
+                         + (f", wall time {w_s:.0f} s ({w_s / 3600:.2f} h, {w_s * pt['np'] / 3600:.2f} core-hours "
+                            f"on {pt['np']} ranks)" if w_s else "")
+                         + f". Machine: {pt['machine']}. {pt['machine_note']}\n")
+            ws = [pt["wall_s"] for pt in parts.values() if pt.get("wall_s")]
+            if len(ws) == len(parts):
+                fh.write(f"Wall time of all parts {sum(ws):.0f} s ({sum(ws) / 3600:.2f} h).\n")
+        else:
+            fh.write(f"Collected {datetime.date.today()} from `{a.out}` at commit {rev}.\n"
+                     f"Machine: {machine}. {a.machine_note}\n")
+            if wall:
+                fh.write(f"Wall time {wall:.0f} s ({wall / 3600:.2f} h) on {a.np} ranks: "
+                         f"{wall * a.np / 3600:.2f} core-hours.\n")
         for st, (w_s, c_s, n) in tot.items():
             if not n:
                 continue
@@ -304,9 +436,11 @@ def main(argv=None):
                  "- `claims.md`, `claims.csv`: the paper's claims, point by point (`gel claims`)\n"
                  "- `gel/`, `flow/`: the reports of stage 1 and stage 2 (table, replicas, paired trends, figures)\n"
                  "- `structure.csv`: k and ⟨l⟩ against ε, the default table of `esr predict`\n"
-                 "- `logs/`: every case's LAMMPS log and case.json; `campaign.log`: the runner's progress\n"
-                 "- `timing.csv`: every case's atoms, steps, wall and core seconds (LAMMPS loop times)\n"
-                 f"\nESR prediction assumptions: {json.dumps(assumptions['gamma_calibration'])}\n")
+                 "- `logs/`: every case's LAMMPS log and case.json; `campaign"
+                 + ("_<part>" if parts else "") + ".log`: the runner's progress\n"
+                 "- `timing.csv`: every case's atoms, steps, wall and core seconds (LAMMPS loop times)\n")
+        if assumptions:
+            fh.write(f"\nESR prediction assumptions: {json.dumps(assumptions['gamma_calibration'])}\n")
         for r in esr_rows:
             fh.write(f"- {r['fibrinogen_mgdl']:g} mg/dl: ε = {r['eps_kbt']:.2f} kBT, γ = {r['gamma']:.3g}, "
                      f"ESR(1 h) = {r['westergren_1h_mm']:.1f} mm/h\n")

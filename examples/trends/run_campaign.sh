@@ -9,7 +9,8 @@
 #   and the structure table of esr predict (structure.csv: k and <l> against eps).
 # Resumable: re-running skips finished runs and resumes interrupted ones. Settings by environment:
 #   NP=2  LMP=build/lmp_rbc, and those of campaign_args.sh (OUT BOX REPLICAS EPS GEL_STEPS FLOW_RELAX FLOW_STEPS),
-#   which scripts/cluster/campaign_slurm.sh shares.
+#   which scripts/cluster/campaign_slurm.sh shares.  FLOW_PHI=none runs stage 1 only (one part of a campaign
+#   run in parts, collected with collect.py --part).
 # At the defaults (16 um box): 60 gels of about 35 s and 24 k runs of about 2.5 min on an idle 2-core
 # machine, about 1.6 h (bench/trends; not yet run in full). Whether 12 s gels are old enough is what the
 # drift test of the reports must show (report/table.csv: mean_l_drifting, k_drifting).
@@ -25,6 +26,12 @@ export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROO
 t0=$SECONDS
 echo "run_campaign: stage 1, gels without fluid -> $OUT/gel" >&2
 $PY -m userrbc sweep run "${GEL_ARGS[@]}" --lmp "$LMP" --np "$NP"
+if [ "$FLOW_PHI" = none ]; then
+  # a part of a campaign run in parts (README, "A campaign in parts"): stage-1 cases only, no claim table here
+  echo "run_campaign: stage 1 done in $((SECONDS - t0)) s; FLOW_PHI=none: no stage 2" >&2
+  echo "run_campaign: finished in $((SECONDS - t0)) s: $OUT/gel/report" >&2
+  exit 0
+fi
 echo "run_campaign: stage 1 done in $((SECONDS - t0)) s; stage 2, k of the phi = $FLOW_PHI gels -> $OUT/flow" >&2
 $PY -m userrbc sweep run "${FLOW_ARGS[@]}" --lmp "$LMP" --np "$NP"
 $PY -m userrbc gel claims "${CLAIMS_ARGS[@]}"

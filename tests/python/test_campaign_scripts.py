@@ -122,3 +122,67 @@ def test_run_checks_refuses_unknown_checks_and_box36_without_box(tmp_path):
     p = subprocess.run(["bash", checks, "box48"], env=e, capture_output=True, text=True)
     assert p.returncode == 2 and "unknown check 'box48' (box, boxk, box36, validate, validate14, ageing, replicas, regime)" in p.stderr
     assert not (camp / "checks").exists()
+
+
+def _part(camp, out, groups, stages):
+    """A campaign directory holding only ``groups`` of the committed reports of ``camp``, as one part."""
+    import csv
+    import json
+    for stage in stages:
+        src, d = os.path.join(camp, stage), out / stage / "report"
+        os.makedirs(d)
+        for f in ("table.csv", "replicas.csv", "trends.csv"):
+            with open(os.path.join(src, f), newline="") as fh:
+                rd = csv.DictReader(fh)
+                rows = [r for r in rd if r["group"].split(" static")[0] in groups]
+                names = rd.fieldnames
+            with open(d / f, "w", newline="") as fh:
+                w = csv.DictWriter(fh, fieldnames=names)
+                w.writeheader()
+                w.writerows(rows)
+        t = json.load(open(os.path.join(src, "table.json")))
+        keep = [k for k in ("rows", "replicas", "trends_paired_by_replica")]
+        for k in keep:
+            t[k] = [r for r in t[k] if r["group"].split(" static")[0] in groups]
+        t["fits_k_A_plus_B_l2"] = {g: v for g, v in t["fits_k_A_plus_B_l2"].items() if g in groups}
+        json.dump(t, open(d / "table.json", "w"))
+        os.makedirs(out / stage / "case0")
+        (out / stage / "case0" / "case.json").write_text("{}")
+
+
+def test_collect_in_parts_merges_to_the_whole_campaign(tmp_path):
+    """A campaign collected in two parts (stage-1 groups only, then the two-stage groups): the merged reports
+    hold every row once, and the claim table made from them is the whole campaign's."""
+    import csv
+    camp = os.path.join(ROOT, "examples", "trends", "campaign")
+    collect = os.path.join(ROOT, "examples", "trends", "collect.py")
+    a, b, dest = tmp_path / "a", tmp_path / "b", tmp_path / "dest"
+    _part(camp, a, {"rbc phi=0.20", "rigid phi=0.25", "sphere phi=0.25"}, ("gel",))
+    _part(camp, b, {"rbc phi=0.25", "rbc phi=0.35"}, ("gel", "flow"))
+    (a / "campaign.log").write_text("run_campaign: finished in 1000 s: ...\n")
+    (b / "campaign.log").write_text("run_campaign: finished in 2000 s: ...\n")
+
+    def run(out, part):
+        p = subprocess.run([PYTHON, collect, str(out), str(dest), "--part", part, "--log", str(out / "campaign.log")],
+                           env=env(MPLBACKEND="Agg"), capture_output=True, text=True)
+        assert p.returncode == 0, p.stderr
+    run(a, "extras")
+    assert not (dest / "claims.md").exists() and not (dest / "flow").exists()
+    assert "stage 2 not collected yet" in (dest / "MANIFEST.md").read_text()
+    run(b, "core")
+    run(b, "core")                                     # re-collecting a part replaces its rows
+    for stage in ("gel", "flow"):
+        for f in ("replicas.csv", "table.csv", "trends.csv"):
+            def rows(p):
+                with open(p, newline="") as fh:
+                    return sorted(tuple(sorted(r.items())) for r in csv.DictReader(fh))
+            assert rows(dest / stage / f) == rows(os.path.join(camp, stage, f)), (stage, f)
+    table = [ln for ln in (dest / "claims.md").read_text().splitlines() if ln.startswith("| ")]
+    assert table == [ln for ln in open(os.path.join(camp, "claims.md")).read().splitlines() if ln.startswith("| ")]
+    man = (dest / "MANIFEST.md").read_text()
+    assert "Collected in 2 part(s)" in man and "Wall time of all parts 3000 s" in man
+    assert (dest / "trends.png").stat().st_size > 20000 and (dest / "structure.csv").exists()
+    assert (dest / "gel" / "l_eps.png").exists()
+    p = subprocess.run([PYTHON, collect, str(b), str(dest), "--part", "a/b"], env=env(), capture_output=True,
+                       text=True)
+    assert p.returncode != 0 and "letters, digits" in p.stderr
