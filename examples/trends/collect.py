@@ -220,6 +220,8 @@ def trends_figure(dest, path):
     for n, phi in enumerate(("0.25", "0.35")):
         g = f"rbc phi={phi}"
         rr = [r for r in flow if in_group(r, g)]
+        if not rr:
+            continue                                   # a campaign collected in parts: this φ not yet in
         l = np.array([num(r, "mean_l") for r in rr])
         k = np.array([num(r, "k") for r in rr])
         ax.errorbar(l ** 2, k, xerr=2 * l * np.array([num(r, "mean_l_ci95") for r in rr]),
@@ -239,6 +241,8 @@ def trends_figure(dest, path):
             rr = [r for r in trends if same_group(r["group"], f"rbc phi={phi}") and r["quantity"] == q
                   and num(r, "eps_from") == 0.0]
             rr.sort(key=lambda r: num(r, "eps_to"))
+            if not rr:
+                continue
             x = np.array([num(r, "eps_to") for r in rr]) + 0.08 * (2 * n + m - 1.5)
             ax.errorbar(x, [num(r, "diff") for r in rr], yerr=[num(r, "ci95") for r in rr], fmt="os"[n],
                         capsize=3, color=f"C{m}", mfc="w" if n else None,
