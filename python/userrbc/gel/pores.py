@@ -51,9 +51,8 @@ import numpy as np
 from . import geometry as G
 from .contact import gap_distance
 
-__all__ = ["PoreSample", "write_chords_csv", "ObliqueFrame", "oblique_frame", "OBLIQUE_DIRECTIONS", "ContactGaps", "split_at_gaps",
-           "pore_chords", "pore_sizes", "summarise", "histogram",
-           "block_sem", "slice_sections"]
+__all__ = ["PoreSample", "write_chords_csv", "ObliqueFrame", "oblique_frame", "OBLIQUE_DIRECTIONS", "ContactGaps",
+           "split_at_gaps", "pore_chords", "pore_sizes", "summarise", "histogram", "block_sem", "slice_sections"]
 
 _OFF = (0.5 + 1e-4 * (math.sqrt(5) - 1) / 2, 0.5 + 1e-4 * (math.sqrt(2) - 1))
 
