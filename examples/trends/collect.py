@@ -168,7 +168,7 @@ def copy_reports(out, dest, part=None):
                 shutil.copy2(os.path.join(out, f), dest)
 
 
-def derived(dest, note=""):
+def derived(dest):
     """The claim table and the esr predict table from the collected (merged) reports, as run_campaign.sh makes
     them from its own (campaign_args.sh CLAIMS_ARGS); nothing while stage 2 is missing."""
     flow, gel = os.path.join(dest, "flow"), os.path.join(dest, "gel")
@@ -177,7 +177,7 @@ def derived(dest, note=""):
     env = dict(os.environ, PYTHONPATH=os.path.join(ROOT, "python"))
     for cmd in (["-m", "userrbc", "gel", "claims", flow, "--static", gel, "--also", gel, "-o", dest],
                 ["-m", "userrbc.esr", "table", flow, "-o", os.path.join(dest, "structure.csv"),
-                 "--note", f"trend campaign collected in parts in {dest}" + (f": {note}" if note else "")]):
+                 "--note", f"trend campaign collected in parts in {dest}"]):
         r = subprocess.run([sys.executable] + cmd, env=env, capture_output=True, text=True)
         if r.returncode:
             raise SystemExit(f"collect: {' '.join(cmd)} failed:\n{r.stderr}")

@@ -47,7 +47,15 @@ VAL_STEPS=${VAL_STEPS:-4300}
 PY=/usr/bin/python3
 export PYTHONPATH=$ROOT/python${PYTHONPATH:+:$PYTHONPATH}
 export OMPI_ALLOW_RUN_AS_ROOT=${OMPI_ALLOW_RUN_AS_ROOT:-1} OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=${OMPI_ALLOW_RUN_AS_ROOT_CONFIRM:-1}
-[ -f "$CAMPAIGN/gel/report/replicas.csv" ] || { echo "run_checks: no campaign report in $CAMPAIGN/gel" >&2; exit 1; }
+# the checks that compare with or continue the campaign's own runs need its report; validate and replicas
+# run their own cases (checked before any run starts)
+for c in ${@:-box boxk ageing}; do
+  case "$c" in
+    validate|replicas) ;;
+    *) [ -f "$CAMPAIGN/gel/report/replicas.csv" ] || {
+         echo "run_checks: no campaign report in $CAMPAIGN/gel (check '$c' needs it)" >&2; exit 1; } ;;
+  esac
+done
 full() {  # out nsteps: the full protocol (in.suspension) from the packings, phi = 0.25, 16 um, eps = VAL_EPS
   $PY -m userrbc sweep run --out "$1" --box 16 --phi 0.25 --eps "$VAL_EPS" --extras none --replicas "$REPLICAS" \
       --nrelax 300 --nsteps "$2" --ndump $(($2 / 10)) --lmp "$LMP" --np "$NP"

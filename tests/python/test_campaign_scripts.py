@@ -122,6 +122,14 @@ def test_run_checks_refuses_unknown_checks_and_box36_without_box(tmp_path):
     p = subprocess.run(["bash", checks, "box48"], env=e, capture_output=True, text=True)
     assert p.returncode == 2 and "unknown check 'box48' (box, boxk, box36, validate, validate14, ageing, replicas, regime)" in p.stderr
     assert not (camp / "checks").exists()
+    # replicas runs its own cases: without a campaign report it starts (and fails here at the missing LAMMPS),
+    # while a check that needs the report names it before any run
+    p = subprocess.run(["bash", checks, "replicas", "ageing"], env=env(CAMPAIGN=str(tmp_path / "none"),
+                       LMP="/nonexistent/lmp"), capture_output=True, text=True)
+    assert p.returncode == 1 and "(check 'ageing' needs it)" in p.stderr
+    p = subprocess.run(["bash", checks, "replicas"], env=env(CAMPAIGN=str(tmp_path / "none"), LMP="/nonexistent/lmp"),
+                       capture_output=True, text=True)
+    assert "no campaign report" not in p.stderr
 
 
 def _part(camp, out, groups, stages):
@@ -141,8 +149,7 @@ def _part(camp, out, groups, stages):
                 w.writeheader()
                 w.writerows(rows)
         t = json.load(open(os.path.join(src, "table.json")))
-        keep = [k for k in ("rows", "replicas", "trends_paired_by_replica")]
-        for k in keep:
+        for k in ("rows", "replicas", "trends_paired_by_replica"):
             t[k] = [r for r in t[k] if r["group"].split(" static")[0] in groups]
         t["fits_k_A_plus_B_l2"] = {g: v for g, v in t["fits_k_A_plus_B_l2"].items() if g in groups}
         json.dump(t, open(d / "table.json", "w"))
