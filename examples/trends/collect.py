@@ -405,7 +405,7 @@ def main(argv=None):
         parts = json.load(open(pj)) if os.path.exists(pj) else {}
         parts[a.part] = {"out": a.out, "date": str(datetime.date.today()), "commit": rev, "machine": machine,
                          "machine_note": a.machine_note, "wall_s": wall, "np": a.np,
-                         "cases": sorted(os.path.basename(os.path.dirname(c)) for st in ("gel", "flow")
+                         "cases": sorted(f"{st}/{os.path.basename(os.path.dirname(c))}" for st in ("gel", "flow")
                                          for c in glob.glob(os.path.join(a.out, st, "*", "case.json")))}
         with open(pj, "w") as fh:
             json.dump(parts, fh, indent=1)

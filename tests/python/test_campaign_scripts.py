@@ -161,6 +161,7 @@ def test_collect_in_parts_merges_to_the_whole_campaign(tmp_path):
     """A campaign collected in two parts (stage-1 groups only, then the two-stage groups): the merged reports
     hold every row once, and the claim table made from them is the whole campaign's."""
     import csv
+    import json
     camp = os.path.join(ROOT, "examples", "trends", "campaign")
     collect = os.path.join(ROOT, "examples", "trends", "collect.py")
     a, b, dest = tmp_path / "a", tmp_path / "b", tmp_path / "dest"
@@ -188,6 +189,8 @@ def test_collect_in_parts_merges_to_the_whole_campaign(tmp_path):
     assert table == [ln for ln in open(os.path.join(camp, "claims.md")).read().splitlines() if ln.startswith("| ")]
     man = (dest / "MANIFEST.md").read_text()
     assert "Collected in 2 part(s)" in man and "Wall time of all parts 3000 s" in man
+    parts = json.load(open(dest / "parts.json"))
+    assert parts["extras"]["cases"] == ["gel/case0"] and parts["core"]["cases"] == ["flow/case0", "gel/case0"]
     assert (dest / "trends.png").stat().st_size > 20000 and (dest / "structure.csv").exists()
     assert (dest / "gel" / "l_eps.png").exists()
     p = subprocess.run([PYTHON, collect, str(b), str(dest), "--part", "a/b"], env=env(), capture_output=True,
