@@ -136,7 +136,7 @@ def test_structure_table_from_sweep_reports(tmp_path):
     tr = read_structure_table(str(flow), phi=0.25, kind="l")
     assert list(tr.value) == [6.9, 7.6]
     # the campaign loader: phi closest to the cuvette hematocrit
-    (tmp_path / "examples" / "trends" / "campaign").mkdir(parents=True)
+    (tmp_path / CAMPAIGN_TABLE).parent.mkdir(parents=True)
     out.replace(tmp_path / CAMPAIGN_TABLE)
     tc = campaign_table(phi0=0.45, root=str(tmp_path))
     assert tc.kind == "k" and list(tc.value) == [0.3, 0.6] and tc.source.startswith("trend campaign")
@@ -151,6 +151,7 @@ def test_structure_table_from_sweep_reports(tmp_path):
 def test_default_structure_is_the_committed_campaign():
     p = Predictor()
     assert p.table.source.startswith("trend campaign") and "phi = 0.35" in p.table.source and p.table.kind == "k"
+    assert "campaign24" in p.table.source                 # the 24 um box, which passes the box-size test
     # the campaign's eps range covers the paper's three fibrinogen levels under the default map
     for fib in (74, 147, 295):
         assert np.isfinite(p.predict(fib)["westergren_1h_mm"])

@@ -402,7 +402,7 @@ def build_parser():
     r = sub.add_parser("predict", help="fibrinogen -> eps -> pore size/permeability -> gamma -> h(t), ESR")
     r.add_argument("--fibrinogen", type=finite_float, nargs="+", required=True, help="fibrinogen, mg/dl")
     r.add_argument("--table", default="campaign",
-                   help="structure table: 'campaign' (default: examples/trends/campaign/structure.csv), "
+                   help="structure table: 'campaign' (default: examples/trends/campaign24/structure.csv), "
                         "'illustrative' (hand-drawn, not data), or a CSV with eps and l (um) and/or k, "
                         "or a sweep report's table.csv")
     r.add_argument("--use", choices=["l", "k"], help="structure quantity: k (default where present) or l")

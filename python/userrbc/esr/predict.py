@@ -16,9 +16,9 @@ Chain and its assumptions (each step overridable):
 3. **epsilon -> structure.**  A table of the mean pore size <l>(eps) (column
    ``l``, um) and/or the permeability k(eps) (column ``k``), interpolated
    linearly, no extrapolation unless asked.  The default is the trend
-   campaign's table (:data:`CAMPAIGN_TABLE`, ``examples/trends/campaign/
+   campaign's table (:data:`CAMPAIGN_TABLE`, ``examples/trends/campaign24/
    structure.csv``: the two-stage campaign of examples/trends, RBCs at
-   phi = 0.25 and 0.35, 16 um boxes, 12 s gels; k by default, at the campaign
+   phi = 0.25 and 0.35, 24 um boxes, 12 s gels; k by default, at the campaign
    phi closest to the cuvette's hematocrit).  A sweep report's ``table.csv``
    can be given directly (its ``rbc`` rows, flowing cases).  The old
    :data:`ILLUSTRATIVE_PORE_TABLE` (the trend of Fig. 4(e) drawn by hand, not
@@ -62,7 +62,7 @@ ILLUSTRATIVE_PORE_TABLE = ((0.0, 2.0), (1.0, 2.2), (2.0, 2.5), (2.5, 2.7), (3.0,
                       (5.0, 3.7), (6.0, 4.0), (8.0, 4.6))
 
 #: The trend campaign's structure table, relative to the data root (userrbc.paths): phi,eps,l,l_ci95,k,k_ci95,n
-CAMPAIGN_TABLE = os.path.join("examples", "trends", "campaign", "structure.csv")
+CAMPAIGN_TABLE = os.path.join("examples", "trends", "campaign24", "structure.csv")
 
 
 @dataclass
